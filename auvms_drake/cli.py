@@ -1,0 +1,160 @@
+"""The `auvms` command line.
+
+    auvms run [--scenario NAME|FILE] [--controller none] [--out DIR] [--set KEY=VALUE ...]
+              [--duration S] [--seed N] [--meshcat] [--no-recording]
+    auvms scenario show NAME|FILE [--set KEY=VALUE ...]
+    auvms scenario list
+    auvms diagram [--out DIR] [--scenario NAME|FILE]
+
+Bad input exits with status 2 and one line naming the key and value; a diverging run exits
+with status 1 and names the time; nothing is written unless the run completes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import shutil
+import subprocess
+import sys
+
+from auvms_drake.scenario_io import (
+    ScenarioError,
+    apply_overrides,
+    builtin_names,
+    dump_scenario,
+    load_scenario,
+)
+
+CONTROLLERS = ("none",)
+
+
+def _resolved_scenario(args):
+    scenario = load_scenario(args.scenario)
+    overrides = list(args.set or [])
+    if getattr(args, "duration", None) is not None:
+        overrides.append(f"duration={args.duration!r}")
+    if getattr(args, "seed", None) is not None:
+        overrides.append(f"seed={args.seed}")
+    return apply_overrides(scenario, overrides)
+
+
+def render_diagram(diagram, directory) -> list[pathlib.Path]:
+    """diagram.dot, and diagram.svg when Graphviz's `dot` is installed."""
+    directory = pathlib.Path(directory)
+    dot_text = diagram.GetGraphvizString(max_depth=2, options={"plant/split": "I/O"})
+    written = [directory / "diagram.dot"]
+    written[0].write_text(dot_text)
+    if shutil.which("dot"):
+        svg = directory / "diagram.svg"
+        subprocess.run(["dot", "-Tsvg", str(written[0]), "-o", str(svg)], check=True, capture_output=True)
+        written.append(svg)
+    return written
+
+
+def cmd_run(args) -> int:
+    from auvms_drake.outputs import atomic_directory, write_json, write_timeseries
+    from auvms_drake.simulate import advance, build_simulation, open_loop_metrics, timeseries
+    from auvms_drake.visualization import recording_html, start_meshcat
+
+    scenario = _resolved_scenario(args)
+    meshcat = start_meshcat() if (args.meshcat or not args.no_recording) else None
+    if args.meshcat:
+        print(f"Meshcat: {meshcat.web_url()}", flush=True)
+    sim = build_simulation(scenario, controller=args.controller, meshcat=meshcat)
+    if sim.visualizer is not None and not args.no_recording:
+        sim.visualizer.StartRecording(set_transforms_while_recording=args.meshcat)
+    wall = advance(sim, scenario.duration)
+    series = timeseries(sim)
+    metrics = open_loop_metrics(series, wall, scenario.duration)
+    with atomic_directory(args.out) as tmp:
+        write_timeseries(tmp, series)
+        write_json(tmp / "metrics.json", metrics)
+        (tmp / "scenario.yaml").write_text(dump_scenario(scenario))
+        if sim.visualizer is not None and not args.no_recording:
+            (tmp / "recording.html").write_text(recording_html(meshcat, sim.visualizer, series["ee"]))
+        render_diagram(sim.diagram, tmp)
+    print(
+        f"simulated {scenario.duration:g} s in {wall:.2f} s ({metrics['realtime_factor']:.0f}x real time); "
+        f"outputs in {args.out}"
+    )
+    return 0
+
+
+def cmd_scenario(args) -> int:
+    if args.action == "list":
+        print("\n".join(builtin_names()))
+        return 0
+    if not args.scenario:
+        raise ScenarioError("scenario show needs a NAME or FILE")
+    print(dump_scenario(_resolved_scenario(args)), end="")
+    return 0
+
+
+def cmd_diagram(args) -> int:
+    from auvms_drake.outputs import atomic_directory
+    from auvms_drake.simulate import build_simulation
+
+    scenario = _resolved_scenario(args)
+    sim = build_simulation(scenario, controller=args.controller)
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_directory(out / ".render") as tmp:
+        files = render_diagram(sim.diagram, tmp)
+    for f in files:
+        (out / ".render" / f.name).replace(out / f.name)
+    shutil.rmtree(out / ".render", ignore_errors=True)
+    print("wrote " + ", ".join(str(out / f.name) for f in files))
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="auvms", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def scenario_args(p, positional=False):
+        if positional:
+            p.add_argument("scenario", nargs="?", help="built-in name or YAML file")
+        else:
+            p.add_argument("--scenario", default="paper", help="built-in name or YAML file (default: paper)")
+        p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one scenario value (repeatable)")
+
+    run = sub.add_parser("run", help="simulate a scenario and write its outputs")
+    scenario_args(run)
+    run.add_argument("--controller", default="none", choices=CONTROLLERS)
+    run.add_argument("--out", default="out/run", help="output folder (replaced whole on success)")
+    run.add_argument("--duration", type=float, help="simulated seconds (overrides the scenario)")
+    run.add_argument("--seed", type=int, help="random seed (overrides the scenario)")
+    run.add_argument("--meshcat", action="store_true", help="serve Meshcat on localhost while running")
+    run.add_argument("--no-recording", action="store_true", help="skip recording.html")
+    run.set_defaults(func=cmd_run)
+
+    scen = sub.add_parser("scenario", help="list or print scenarios")
+    scen.add_argument("action", choices=("show", "list"))
+    scenario_args(scen, positional=True)
+    scen.set_defaults(func=cmd_scenario)
+
+    diag = sub.add_parser("diagram", help="render the top-level diagram graph")
+    scenario_args(diag)
+    diag.add_argument("--controller", default="none", choices=CONTROLLERS)
+    diag.add_argument("--out", default="diagrams")
+    diag.set_defaults(func=cmd_diagram)
+    return parser
+
+
+def main(argv=None) -> int:
+    from auvms_drake.simulate import SimulationDiverged
+
+    args = _parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as e:
+        print(f"auvms: error: {e}", file=sys.stderr)
+        return 2
+    except SimulationDiverged as e:
+        print(f"auvms: error: {e}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,169 @@
+"""The top-level builder: the AUVMS plant with its environment, actuators and sensors.
+
+Read top to bottom it is the plant half of the paper's block diagram (Fig. 6), eq. (1):
+
+    M(q) q'' + C(q, q') q' + D(q, q') q' + G(q) + F(q, q') = tau + d
+
+    body wrench -> thrust allocator -> thrusters --+
+    joint torques -> joint motors -----------------+
+    external disturbance d ------------------------+--> sum of applied forces --+
+    joint friction F ------------------------------+                            |
+    ocean current --> hydrodynamics: drag D(nu_r) + added mass (M_A, C_A) <-----+
+                                                          |  (+ applied forces)
+                                                          v
+                                                  MultibodyPlant (M, C, G from the URDF)
+                                                          |  true state [q; v]
+                                                          v
+                                                       sensors --> q_measured, v_measured
+
+Every block is its own module named for its effect; each can be switched off in the
+scenario. The commands come from a controller (issue 3) or, for `--controller none`, from
+constant sources holding `scenario.open_loop`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput
+
+from auvms_drake.current import OceanCurrent
+from auvms_drake.disturbance import ExternalDisturbance, is_constant_world
+from auvms_drake.hydrodynamics import Hydrodynamics
+from auvms_drake.joint_friction import JointFriction
+from auvms_drake.joint_motors import JointMotors
+from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.plant import add_auvms_plant, rigid_body_params
+from auvms_drake.scenario import Scenario
+from auvms_drake.sensors import Sensors
+from auvms_drake.thrusters import ThrustAllocator, Thrusters
+
+
+@dataclasses.dataclass
+class AuvmsPlantHandles:
+    """What a caller needs from the built plant half: systems and the ports to wire."""
+
+    plant: object
+    scene_graph: object
+    params: RigidBodyParams
+    current: object
+    thrusters: object
+    allocator: object
+    joint_motors: object
+    sensors: object
+    hydrodynamics: object | None
+    body_wrench_input: object  # ThrustAllocator body_wrench_B (3)
+    joint_torque_input: object  # JointMotors torque_command (2)
+    python_systems: list
+
+
+def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
+    """Adds the plant and every physical effect; leaves the two command inputs open."""
+    plant, scene_graph = add_auvms_plant(builder)
+    params = rigid_body_params(plant)
+    state = plant.get_state_output_port()
+
+    # Environment.
+    current = builder.AddSystem(OceanCurrent(scenario.current))
+    disturbance = None
+    if scenario.disturbance.enabled:
+        disturbance = builder.AddSystem(ExternalDisturbance(scenario.disturbance))
+        if not is_constant_world(scenario.disturbance):
+            builder.Connect(state, disturbance.GetInputPort("state"))
+
+    # Actuators: thrust allocation, thrusters, joint motors.
+    allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters, scenario.control_period))
+    allocator.set_name("thrust_allocator")
+    thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
+    builder.Connect(allocator.GetOutputPort("thrust_command"), thrusters.GetInputPort("thrust_command"))
+    builder.Connect(state, thrusters.GetInputPort("state"))
+    motors = builder.AddSystem(JointMotors(scenario.joint_motors))
+
+    # Every generalized force the water does not make: tau + d - F.
+    forces = [thrusters.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
+    if disturbance is not None:
+        forces.append(disturbance.GetOutputPort("generalized_force"))
+    if scenario.joint_friction.enabled:
+        friction = builder.AddSystem(JointFriction(scenario.joint_friction))
+        builder.Connect(state, friction.GetInputPort("state"))
+        forces.append(friction.GetOutputPort("generalized_force"))
+    total = builder.AddSystem(Adder(len(forces), 5))
+    total.set_name("sum_of_applied_forces")
+    for i, port in enumerate(forces):
+        builder.Connect(port, total.get_input_port(i))
+    applied = total.get_output_port()
+
+    # The water: drag and added mass, on velocity relative to the current. Added mass
+    # closes the loop exactly on the same-instant sum of every other force.
+    hydrodynamics = None
+    if scenario.drag.enabled or scenario.added_mass.enabled:
+        hydrodynamics = builder.AddSystem(Hydrodynamics(scenario.drag, scenario.added_mass, params))
+        hydrodynamics.set_name("hydrodynamics")
+        builder.Connect(state, hydrodynamics.GetInputPort("state"))
+        builder.Connect(current.GetOutputPort("velocity_W"), hydrodynamics.GetInputPort("current_W"))
+        builder.Connect(applied, hydrodynamics.GetInputPort("tau_applied"))
+        with_water = builder.AddSystem(Adder(2, 5))
+        with_water.set_name("plus_hydrodynamics")
+        builder.Connect(applied, with_water.get_input_port(0))
+        builder.Connect(hydrodynamics.GetOutputPort("generalized_force"), with_water.get_input_port(1))
+        applied = with_water.get_output_port()
+    builder.Connect(applied, plant.get_applied_generalized_force_input_port())
+
+    sensors = builder.AddSystem(Sensors(scenario.sensors))
+    builder.Connect(state, sensors.GetInputPort("state"))
+
+    python_systems = [s for s in (allocator, hydrodynamics) if s is not None]
+    return AuvmsPlantHandles(
+        plant=plant,
+        scene_graph=scene_graph,
+        params=params,
+        current=current,
+        thrusters=thrusters,
+        allocator=allocator,
+        joint_motors=motors,
+        sensors=sensors,
+        hydrodynamics=hydrodynamics,
+        body_wrench_input=allocator.GetInputPort("body_wrench_B"),
+        joint_torque_input=motors.GetInputPort("torque_command"),
+        python_systems=python_systems,
+    )
+
+
+def add_open_loop_commands(builder: DiagramBuilder, handles: AuvmsPlantHandles, scenario: Scenario):
+    """`--controller none`: constant hull wrench and joint torques from the scenario."""
+    wrench = builder.AddSystem(ConstantVectorSource(np.asarray(scenario.open_loop.body_wrench_B, dtype=float)))
+    wrench.set_name("open_loop_body_wrench")
+    torques = builder.AddSystem(ConstantVectorSource(np.asarray(scenario.open_loop.joint_torques, dtype=float)))
+    torques.set_name("open_loop_joint_torques")
+    builder.Connect(wrench.get_output_port(), handles.body_wrench_input)
+    builder.Connect(torques.get_output_port(), handles.joint_torque_input)
+
+
+@dataclasses.dataclass
+class Loggers:
+    state: object
+    q_measured: object
+    v_measured: object
+    thrust: object
+    current: object
+    saturation_scale: object
+
+
+def add_loggers(builder: DiagramBuilder, handles: AuvmsPlantHandles, period: float) -> Loggers:
+    """C++ VectorLogSinks sampling every `period` seconds."""
+
+    def log(port, name):
+        sink = LogVectorOutput(port, builder, period)
+        sink.set_name(f"log_{name}")
+        return sink
+
+    return Loggers(
+        state=log(handles.plant.get_state_output_port(), "state"),
+        q_measured=log(handles.sensors.GetOutputPort("q_measured"), "q_measured"),
+        v_measured=log(handles.sensors.GetOutputPort("v_measured"), "v_measured"),
+        thrust=log(handles.thrusters.GetOutputPort("thrust"), "thrust"),
+        current=log(handles.current.GetOutputPort("velocity_W"), "current"),
+        saturation_scale=log(handles.allocator.GetOutputPort("saturation_scale"), "saturation_scale"),
+    )

@@ -1,0 +1,248 @@
+"""The scenario: one dataclass tree whose branches mirror the diagram's blocks.
+
+Every number a run depends on lives here, loaded from YAML with pydrake's
+`yaml_load_typed` (Drake's own convention, as in hardware_sim). Values the paper gives are
+cited as "Appendix A" or by section; values the paper leaves open (PAPER.md section 7) are
+marked OPEN with the reason for the choice, and `docs/modeling.md` explains each.
+
+Units are SI throughout (m, s, kg, N, N m, rad). Suffix `_W` means world (Earth-fixed)
+frame, `_B` the hull's body frame.
+"""
+
+
+import dataclasses as dc
+import math
+import typing
+
+from pydrake.systems.analysis import SimulatorConfig
+
+
+def _f(*values):
+    """A list default (dataclasses need a factory for mutable defaults)."""
+    return dc.field(default_factory=lambda: list(values))
+
+
+# ---------------------------------------------------------------- ocean current
+@dc.dataclass
+class ConstantCurrent:
+    """A uniform, steady current (PAPER.md section 5: (0.2, 0.1) m/s)."""
+
+    velocity_W: typing.List[float] = _f(0.2, 0.1)
+
+
+@dc.dataclass
+class GaussMarkovCurrent:
+    """First-order Gauss-Markov (Ornstein-Uhlenbeck) current that reverts to its mean.
+
+    dV = -(V - mean_W) / time_constant dt + sqrt(2 / time_constant) stddev dW, sampled
+    exactly every `sample_period` (see current.py). `stddev` is the stationary standard
+    deviation per axis; each component stays within mean_W +/- max_deviation.
+    """
+
+    mean_W: typing.List[float] = _f(0.2, 0.1)
+    time_constant: float = 20.0
+    stddev: typing.List[float] = _f(0.03, 0.03)
+    max_deviation: typing.List[float] = _f(math.inf, math.inf)
+    sample_period: float = 0.1
+
+
+# ---------------------------------------------------------------- hydrodynamics
+@dc.dataclass
+class HydrodynamicDragConfig:
+    """Linear + quadratic damping on velocity relative to the current (Appendix A).
+
+    Vehicle coefficients are entries of Fossen's D(nu_r), positive (kg/s, kg/m, ...).
+    Link coefficients [axial, normal, rotational] are linear damping acting at each link's
+    centre, in N s/m, N s/m and N m s/rad (the paper prints them without units).
+    """
+
+    enabled: bool = True
+    Xu: float = 70.0
+    Xuu: float = 100.0
+    Yv: float = 100.0
+    Yvv: float = 200.0
+    Yr: float = 40.0
+    Yrr: float = 80.0
+    Nv: float = 30.0
+    Nvv: float = 60.0
+    Nr: float = 50.0
+    Nrr: float = 100.0
+    link1: typing.List[float] = _f(0.5, 1.5, 0.5)
+    link2: typing.List[float] = _f(0.3, 0.9, 0.3)
+
+
+@dc.dataclass
+class AddedMassConfig:
+    """Diagonal added mass [surge, sway, yaw] per body, magnitudes (kg, kg, kg m^2).
+
+    Hull: Appendix A (Xudot, Yvdot, Nrdot). Links: the paper gives none, so 0 by default;
+    the block handles any value (strip theory gives rho pi r^2 L ~ 0.9 kg normal to link 1).
+    """
+
+    enabled: bool = True
+    hull: typing.List[float] = _f(30.0, 80.0, 30.0)
+    link1: typing.List[float] = _f(0.0, 0.0, 0.0)
+    link2: typing.List[float] = _f(0.0, 0.0, 0.0)
+
+
+# ---------------------------------------------------------------- actuators
+@dc.dataclass
+class Thruster:
+    """One horizontal thruster: its position [x, y]_B (m) and the angle of its thrust axis
+    from the hull's x axis (deg)."""
+
+    position_B: typing.List[float] = _f(0.0, 0.0)
+    direction_deg: float = 0.0
+
+
+def _default_thrusters():
+    return [
+        Thruster([-0.4, 0.1], 0.0),   # T1 port stern, surge
+        Thruster([-0.4, -0.1], 0.0),  # T2 starboard stern, surge
+        Thruster([0.3, 0.0], 90.0),   # T3 bow tunnel, sway
+        Thruster([-0.3, 0.0], 90.0),  # T4 stern tunnel, sway
+    ]
+
+
+@dc.dataclass
+class ThrusterConfig:
+    """Four horizontal thrusters on the hull (OPEN: layout, limits, dynamics).
+
+    Default layout: two stern surge thrusters 0.1 m either side of the centre line and two
+    sway tunnel thrusters at bow and stern, a common survey-AUV layout whose allocation
+    matrix has full rank 3 with surge decoupled from sway and yaw. max_thrust 100 N is
+    about a mid-size ROV thruster and 10x the paper's 10 N disturbance. time_constant
+    0.1 s is a typical propeller-speed response (0 means no lag).
+    """
+
+    units: typing.List[Thruster] = dc.field(default_factory=_default_thrusters)
+    max_thrust: float = 100.0
+    time_constant: float = 0.1
+
+
+@dc.dataclass
+class JointMotorConfig:
+    """Joint motors: first-order torque response and limits (OPEN).
+
+    20 N m and 10 N m cover the arm's needs many times over (the task is slow); a 20 ms
+    electrical + driver time constant is typical of a geared brushless joint.
+    """
+
+    max_torque: typing.List[float] = _f(20.0, 10.0)
+    time_constant: float = 0.02
+
+
+@dc.dataclass
+class JointFrictionConfig:
+    """Coulomb + viscous joint friction (OPEN values; paper: "Coulomb and viscous").
+
+    tau_f = -(coulomb tanh(w / smoothing_velocity) + viscous w). The tanh smoothing keeps
+    the vector field smooth for an explicit integrator; 0.05 rad/s puts the friction's
+    linearised time constant near 10 ms on link 2 (inertia ~0.05 kg m^2), so the 10 ms
+    controller step needs no sub-stepping. Smaller values approach true Coulomb friction at
+    the cost of smaller steps.
+    """
+
+    enabled: bool = True
+    coulomb: typing.List[float] = _f(0.2, 0.1)
+    viscous: typing.List[float] = _f(0.3, 0.2)
+    smoothing_velocity: float = 0.05
+
+
+# ---------------------------------------------------------------- sensors
+@dc.dataclass
+class SensorConfig:
+    """Measured q and v: first-order lag, then additive Gaussian noise held for one sample.
+
+    Order of channels: [x, y, psi, th1, th2] for q and their rates for v. OPEN values: a
+    10 ms lag (navigation filter / encoder filtering); noise 1 mm on position (acoustic
+    and inertial fusion at short range), 1 mrad on heading, 0.1 mrad on joint encoders,
+    and 2 mm/s, 2 mrad/s, 1 mrad/s on the rates.
+    """
+
+    dynamics_enabled: bool = True
+    noise_enabled: bool = True
+    time_constant_q: typing.List[float] = _f(0.01, 0.01, 0.01, 0.01, 0.01)
+    time_constant_v: typing.List[float] = _f(0.01, 0.01, 0.01, 0.01, 0.01)
+    noise_std_q: typing.List[float] = _f(1e-3, 1e-3, 1e-3, 1e-4, 1e-4)
+    noise_std_v: typing.List[float] = _f(2e-3, 2e-3, 2e-3, 1e-3, 1e-3)
+    sample_period: float = 0.01
+
+
+# ---------------------------------------------------------------- disturbance
+@dc.dataclass
+class DisturbanceConfig:
+    """External generalized disturbance d of eq. (1) (PAPER.md section 5).
+
+    d(t) = constant + amplitude sin(2 pi frequency_hz t) on [x, y, psi, th1, th2] (N, N,
+    N m, N m, N m). OPEN frame: "world" applies the first two components along the world
+    axes (the paper writes d in the same generalized coordinates as tau, whose x, y are
+    world axes); "body" applies them along the hull's axes. OPEN time dependence: the paper
+    only gives a vector, so it is constant by default.
+    """
+
+    enabled: bool = True
+    constant: typing.List[float] = _f(10.0, 5.0, 0.5, 0.2, 0.1)
+    amplitude: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0)
+    frequency_hz: float = 0.0
+    frame: str = "world"
+
+
+# ---------------------------------------------------------------- commands & start
+@dc.dataclass
+class OpenLoopCommand:
+    """Commands used with `--controller none`: a constant hull wrench and joint torques."""
+
+    body_wrench_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    joint_torques: typing.List[float] = _f(0.0, 0.0)
+
+
+@dc.dataclass
+class InitialCondition:
+    """Start pose (OPEN: the paper only fixes the end effector at (2.5, 0.5) m).
+
+    Heading 0 and an elbow-bent arm (45 deg, -90 deg) keep the arm far from its singular
+    straight posture; the vehicle position is solved so the end effector starts on the
+    trajectory. Velocities start at zero (PAPER.md section 5).
+    """
+
+    end_effector_W: typing.List[float] = _f(2.5, 0.5)
+    psi: float = 0.0
+    th1: float = math.pi / 4
+    th2: float = -math.pi / 2
+    v: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _default_simulator_config():
+    # RK3 with error control; the 10 ms cap matches the controller and log period so an
+    # uncontrolled run takes the same steps as a controlled one.
+    return SimulatorConfig(
+        integration_scheme="runge_kutta3",
+        max_step_size=0.01,
+        accuracy=1e-4,
+        use_error_control=True,
+    )
+
+
+@dc.dataclass
+class Scenario:
+    """A whole run: plant effects, commands, start, and how to simulate and log."""
+
+    name: str = "paper"
+    seed: int = 0
+    duration: float = 180.0
+    # OPEN: controller (and thrust allocation) sample period; 100 Hz is a usual AUV
+    # control rate and ten times faster than the fastest plant lag it must handle.
+    control_period: float = 0.01
+    log_period: float = 0.01
+    initial: InitialCondition = dc.field(default_factory=InitialCondition)
+    current: typing.Union[ConstantCurrent, GaussMarkovCurrent] = dc.field(default_factory=ConstantCurrent)
+    drag: HydrodynamicDragConfig = dc.field(default_factory=HydrodynamicDragConfig)
+    added_mass: AddedMassConfig = dc.field(default_factory=AddedMassConfig)
+    thrusters: ThrusterConfig = dc.field(default_factory=ThrusterConfig)
+    joint_motors: JointMotorConfig = dc.field(default_factory=JointMotorConfig)
+    joint_friction: JointFrictionConfig = dc.field(default_factory=JointFrictionConfig)
+    sensors: SensorConfig = dc.field(default_factory=SensorConfig)
+    disturbance: DisturbanceConfig = dc.field(default_factory=DisturbanceConfig)
+    open_loop: OpenLoopCommand = dc.field(default_factory=OpenLoopCommand)
+    simulator: SimulatorConfig = dc.field(default_factory=_default_simulator_config)

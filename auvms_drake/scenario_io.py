@@ -1,0 +1,264 @@
+"""Loading, overriding, checking and printing scenarios.
+
+Bad input must give one line that names the key and the value, never a traceback. pydrake's
+`yaml_load_typed` does the conversion; before it, `_check_keys_and_types` walks the raw YAML
+against the schema so an unknown key or a wrong type is reported with its full dotted path
+(and a close match for a typo); after it, `validate` checks ranges, sizes and finiteness.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import difflib
+import math
+import pathlib
+import typing
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_data, yaml_load_typed
+
+from auvms_drake.scenario import Scenario
+
+BUILTIN_DIR = pathlib.Path(__file__).parent / "scenarios"
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be run; the message is one line naming key and value."""
+
+
+# ---------------------------------------------------------------- schema walking
+def _fields(schema) -> dict[str, typing.Any]:
+    """name -> type of a dataclass or of a pydrake config struct (which has __fields__)."""
+    if dc.is_dataclass(schema):
+        hints = typing.get_type_hints(schema)
+        return {f.name: hints[f.name] for f in dc.fields(schema)}
+    return {f.name: f.type for f in getattr(schema, "__fields__", ())}
+
+
+def _is_struct(schema) -> bool:
+    return dc.is_dataclass(schema) or hasattr(schema, "__fields__")
+
+
+def _union_options(tp):
+    return typing.get_args(tp) if typing.get_origin(tp) is typing.Union else ()
+
+
+def _type_name(tp) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def _check_value(path: str, tp, value):
+    options = _union_options(tp)
+    if options:
+        tag = value.get("_tag") if isinstance(value, dict) else None
+        if tag is None:
+            chosen = options[0]
+        else:
+            by_name = {o.__name__: o for o in options}
+            chosen = by_name.get(tag.lstrip("!"))
+            if chosen is None:
+                raise ScenarioError(
+                    f"scenario key '{path}': unknown type tag {tag}; choose one of "
+                    + ", ".join("!" + n for n in by_name)
+                )
+        return _check_value(path, chosen, value)
+    if _is_struct(tp):
+        if not isinstance(value, dict):
+            raise ScenarioError(f"scenario key '{path}' = {value!r}: expected a mapping of {_type_name(tp)} fields")
+        _check_keys_and_types(tp, value, path)
+        return
+    origin = typing.get_origin(tp)
+    if origin in (list, typing.List):
+        if not isinstance(value, list):
+            raise ScenarioError(f"scenario key '{path}' = {value!r}: expected a list")
+        (item_tp,) = typing.get_args(tp)
+        for i, item in enumerate(value):
+            _check_value(f"{path}[{i}]", item_tp, item)
+        return
+    ok = {
+        float: isinstance(value, (int, float)) and not isinstance(value, bool),
+        int: isinstance(value, int) and not isinstance(value, bool),
+        bool: isinstance(value, bool),
+        str: isinstance(value, str),
+    }.get(tp, True)
+    if not ok:
+        raise ScenarioError(f"scenario key '{path}' = {value!r}: expected {_type_name(tp)}")
+
+
+def _check_keys_and_types(schema, data: dict, prefix: str = ""):
+    fields = _fields(schema)
+    for key, value in data.items():
+        if key == "_tag":
+            continue
+        path = f"{prefix}.{key}" if prefix else key
+        if key not in fields:
+            close = difflib.get_close_matches(key, fields, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise ScenarioError(f"unknown scenario key '{path}'{hint}")
+        _check_value(path, fields[key], value)
+
+
+# ---------------------------------------------------------------- loading
+def builtin_names() -> list[str]:
+    return sorted(p.stem for p in BUILTIN_DIR.glob("*.yaml"))
+
+
+def _load_text(text: str, defaults: Scenario, source: str) -> Scenario:
+    try:
+        data = yaml_load_data(data=text) if text.strip() else {}
+    except Exception as e:  # the YAML parser's own message is multi-line
+        problem = getattr(e, "problem", None) or " ".join(str(e).split())
+        mark = getattr(e, "problem_mark", None)
+        where = f" at column {mark.column + 1}" if mark is not None else ""
+        raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{source}: the top level must be a mapping of scenario fields")
+    _check_keys_and_types(Scenario, data)
+    try:
+        return yaml_load_typed(schema=Scenario, data=text, defaults=defaults)
+    except Exception as e:
+        raise ScenarioError(f"{source}: {' '.join(str(e).split())}") from None
+
+
+def load_scenario(name_or_path: str) -> Scenario:
+    """A built-in scenario by name, or a YAML file whose top level is Scenario's fields.
+
+    Missing fields take the defaults of `Scenario()` (the paper's conditions).
+    """
+    path = pathlib.Path(name_or_path)
+    if name_or_path in builtin_names():
+        path = BUILTIN_DIR / f"{name_or_path}.yaml"
+    elif not path.is_file():
+        raise ScenarioError(
+            f"scenario '{name_or_path}' is neither a built-in ({', '.join(builtin_names())}) nor a YAML file"
+        )
+    scenario = _load_text(path.read_text(), Scenario(), str(path.name))
+    validate(scenario)
+    return scenario
+
+
+def _tag_for(scenario: Scenario, parts: list[str]) -> list[str]:
+    """YAML tags to write before each path element that crosses a tagged union."""
+    tags, node, schema = [], scenario, Scenario
+    for part in parts:
+        tp = _fields(schema).get(part)
+        value = getattr(node, part, None)
+        options = _union_options(tp) if tp is not None else ()
+        tags.append(f"!{type(value).__name__} " if options else "")
+        node, schema = value, type(value)
+    return tags
+
+
+def apply_overrides(scenario: Scenario, overrides: typing.Sequence[str]) -> Scenario:
+    """Applies `key.sub=value` strings (value in YAML syntax) and re-validates."""
+    for item in overrides:
+        if "=" not in item:
+            raise ScenarioError(f"--set '{item}': expected key=value")
+        key, value = item.split("=", 1)
+        parts = key.strip().split(".")
+        if not all(parts):
+            raise ScenarioError(f"--set '{item}': empty key")
+        tags = _tag_for(scenario, parts)
+        if value.strip().startswith("!"):
+            tags[-1] = ""  # the value names its own union alternative
+        # Nested flow mapping: {a: !Tag {b: value}}
+        text = value.strip() or "''"
+        for part, tag in zip(reversed(parts), reversed(tags)):
+            text = f"{{{part}: {tag}{text}}}"
+        scenario = _load_text(text, scenario, f"--set {key}")
+    validate(scenario)
+    return scenario
+
+
+def dump_scenario(scenario: Scenario) -> str:
+    return yaml_dump_typed(scenario)
+
+
+# ---------------------------------------------------------------- validation
+# Sizes of list-valued keys, and the lower bound each value must respect.
+_SIZES = {
+    "initial.end_effector_W": 2, "initial.v": 5,
+    "current.velocity_W": 2, "current.mean_W": 2, "current.stddev": 2, "current.max_deviation": 2,
+    "drag.link1": 3, "drag.link2": 3,
+    "added_mass.hull": 3, "added_mass.link1": 3, "added_mass.link2": 3,
+    "thrusters.units": 4,
+    "joint_motors.max_torque": 2,
+    "joint_friction.coulomb": 2, "joint_friction.viscous": 2,
+    "sensors.time_constant_q": 5, "sensors.time_constant_v": 5,
+    "sensors.noise_std_q": 5, "sensors.noise_std_v": 5,
+    "disturbance.constant": 5, "disturbance.amplitude": 5,
+    "open_loop.body_wrench_B": 3, "open_loop.joint_torques": 2,
+}
+_NONNEGATIVE = (
+    "drag.", "added_mass.", "joint_friction.", "sensors.time_constant", "sensors.noise_std",
+    "thrusters.time_constant", "joint_motors.time_constant", "current.stddev",
+    "current.max_deviation", "disturbance.frequency_hz", "seed",
+)
+_POSITIVE = (
+    "duration", "control_period", "log_period", "current.time_constant", "current.sample_period",
+    "thrusters.max_thrust", "joint_motors.max_torque", "joint_friction.smoothing_velocity",
+    "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy",
+)
+_MAY_BE_INFINITE = ("current.max_deviation",)
+_SCHEMES = (
+    "runge_kutta2", "runge_kutta3", "runge_kutta5", "radau1", "radau3", "implicit_euler",
+    "semi_explicit_euler", "explicit_euler", "bogacki_shampine3", "velocity_implicit_euler",
+)
+
+
+def _leaves(obj, prefix=""):
+    """(dotted path, value) of every scalar in the scenario tree."""
+    if _is_struct(type(obj)):
+        for name in _fields(type(obj)):
+            yield from _leaves(getattr(obj, name), f"{prefix}.{name}" if prefix else name)
+    elif isinstance(obj, list):
+        for i, item in enumerate(obj):
+            yield from _leaves(item, f"{prefix}[{i}]")
+    else:
+        yield prefix, obj
+
+
+def _root(path: str) -> str:
+    return path.split("[", 1)[0]
+
+
+def validate(scenario: Scenario) -> None:
+    """Raises ScenarioError naming the first key whose value cannot be run."""
+    for path, value in _leaves(scenario):
+        root = _root(path)
+        if isinstance(value, float) and not isinstance(value, bool):
+            if math.isnan(value) or (math.isinf(value) and not root.startswith(_MAY_BE_INFINITE)):
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be a finite number")
+            if root.startswith(_POSITIVE) and not value > 0:
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be > 0")
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if root.startswith(_NONNEGATIVE) and value < 0:
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be >= 0")
+    for key, size in _SIZES.items():
+        node = scenario
+        for part in key.split("."):
+            node = getattr(node, part, None)
+        if node is None:
+            continue  # a field of the other union alternative
+        if len(node) != size:
+            raise ScenarioError(f"scenario key '{key}' = {node}: expected {size} values, got {len(node)}")
+    for i, unit in enumerate(scenario.thrusters.units):
+        if len(unit.position_B) != 2:
+            raise ScenarioError(f"scenario key 'thrusters.units[{i}].position_B' = {unit.position_B}: expected [x, y]")
+    if scenario.sensors.dynamics_enabled:
+        for key in ("time_constant_q", "time_constant_v"):
+            for i, tc in enumerate(getattr(scenario.sensors, key)):
+                if not tc > 0:
+                    raise ScenarioError(
+                        f"scenario key 'sensors.{key}[{i}]' = {tc}: must be > 0 while sensors.dynamics_enabled is true"
+                    )
+    if scenario.disturbance.frame not in ("world", "body"):
+        raise ScenarioError(f"scenario key 'disturbance.frame' = '{scenario.disturbance.frame}': use 'world' or 'body'")
+    if scenario.simulator.integration_scheme not in _SCHEMES:
+        raise ScenarioError(
+            f"scenario key 'simulator.integration_scheme' = '{scenario.simulator.integration_scheme}': "
+            f"use one of {', '.join(_SCHEMES)}"
+        )
+    if scenario.log_period > scenario.duration:
+        raise ScenarioError(f"scenario key 'log_period' = {scenario.log_period}: longer than duration {scenario.duration}")

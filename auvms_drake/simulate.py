@@ -1,0 +1,146 @@
+"""Builds a scenario's diagram, simulates it with Drake's Simulator, returns the logs.
+
+The same scenario and seed give the same run: every random source in the diagram is a
+Drake RandomSource, and the root context is randomized from `RandomGenerator(seed)` alone.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+from pydrake.common import RandomGenerator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+
+from auvms_drake import kinematics
+from auvms_drake.diagram import add_auvms, add_loggers, add_open_loop_commands
+from auvms_drake.plant import initial_configuration
+from auvms_drake.scenario import Scenario
+
+# A state beyond these is not a slow underwater vehicle any more: stop and say when.
+DIVERGENCE_SPEED = 1e3
+
+
+class SimulationDiverged(RuntimeError):
+    """The state became non-finite or absurdly fast; the message names the time."""
+
+
+@dataclasses.dataclass
+class BuiltSimulation:
+    diagram: object
+    simulator: Simulator
+    handles: object
+    loggers: object
+    visualizer: object | None
+
+
+def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None) -> BuiltSimulation:
+    """The full diagram for a scenario, wrapped in an initialized-ready Simulator."""
+    builder = DiagramBuilder()
+    handles = add_auvms(builder, scenario)
+    if controller == "none":
+        add_open_loop_commands(builder, handles, scenario)
+    else:
+        raise ValueError(f"controller '{controller}' is not available (use 'none')")
+    loggers = add_loggers(builder, handles, scenario.log_period)
+    visualizer = None
+    if meshcat is not None:
+        from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, handles.scene_graph, meshcat, MeshcatVisualizerParams(publish_period=1 / 32)
+        )
+    diagram = builder.Build()
+    diagram.set_name("auvms_simulation")
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    _set_initial_conditions(diagram, simulator.get_mutable_context(), handles, scenario)
+    _install_divergence_monitor(simulator, handles.plant)
+    return BuiltSimulation(diagram, simulator, handles, loggers, visualizer)
+
+
+def _set_initial_conditions(diagram, context, handles, scenario: Scenario):
+    diagram.SetRandomContext(context, RandomGenerator(scenario.seed))
+    plant = handles.plant
+    q0 = initial_configuration(scenario.initial, handles.params)
+    v0 = np.asarray(scenario.initial.v, dtype=float)
+    plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), np.concatenate([q0, v0]))
+    # A sensor starts settled on the true state, not at zero.
+    if scenario.sensors.dynamics_enabled:
+        lag = handles.sensors.GetSubsystemByName("sensor_dynamics")
+        lag.set_initial_output_value(lag.GetMyMutableContextFromRoot(context), np.concatenate([q0, v0]))
+
+
+def _install_divergence_monitor(simulator, plant):
+    plant_context = plant.GetMyContextFromRoot(simulator.get_context())
+    limit = DIVERGENCE_SPEED**2
+
+    def monitor(root_context):
+        v = plant.GetVelocities(plant_context)
+        # One dot product per step: NaN fails the comparison too.
+        if not float(v @ v) < limit:
+            return EventStatus.Failed(plant, f"state not finite or faster than {DIVERGENCE_SPEED:g}")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(monitor)
+
+
+def advance(sim: BuiltSimulation, duration: float) -> float:
+    """Runs to `duration`; returns the wall time. Raises SimulationDiverged with the time."""
+    simulator = sim.simulator
+    simulator.Initialize()
+    start = time.perf_counter()
+    try:
+        simulator.AdvanceTo(duration)
+    except RuntimeError as e:
+        t = simulator.get_context().get_time()
+        reason = " ".join(str(e).split())
+        raise SimulationDiverged(f"simulation diverged at t = {t:.3f} s ({reason[:200]})") from None
+    return time.perf_counter() - start
+
+
+def timeseries(sim: BuiltSimulation) -> dict[str, np.ndarray]:
+    """The logged signals as arrays with one row per sample (names as in timeseries.npz)."""
+    context = sim.simulator.get_context()
+
+    def data(sink):
+        return sink.FindLog(context).data().T
+
+    state_log = sim.loggers.state.FindLog(context)
+    t = state_log.sample_times()
+    state = state_log.data().T
+    q = state[:, :5]
+    series = {
+        "t": t,
+        "q": q,
+        "v": state[:, 5:],
+        "q_measured": data(sim.loggers.q_measured),
+        "v_measured": data(sim.loggers.v_measured),
+        "ee": kinematics.forward_kinematics(q, sim.handles.params),
+        "thrust": data(sim.loggers.thrust),
+        "current": data(sim.loggers.current),
+        "saturation_scale": data(sim.loggers.saturation_scale)[:, 0],
+    }
+    n = min(len(v) for v in series.values())  # sinks of one period share sample times
+    return {k: v[:n] for k, v in series.items()}
+
+
+def open_loop_metrics(series, wall_time: float, duration: float) -> dict:
+    """Summary of an uncontrolled run (what a reader checks first)."""
+    speed = np.hypot(series["v"][:, 0], series["v"][:, 1])
+    return {
+        "duration_s": duration,
+        "wall_time_s": wall_time,
+        "realtime_factor": duration / wall_time if wall_time > 0 else math.inf,
+        "samples": int(len(series["t"])),
+        "final_q": series["q"][-1].tolist(),
+        "final_v": series["v"][-1].tolist(),
+        "end_effector_start": series["ee"][0].tolist(),
+        "end_effector_end": series["ee"][-1].tolist(),
+        "max_vehicle_speed": float(speed.max()),
+        "max_abs_thrust": float(np.abs(series["thrust"]).max()),
+        "saturated_fraction": float(np.mean(series["saturation_scale"] < 1.0)),
+    }

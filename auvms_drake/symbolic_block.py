@@ -1,0 +1,52 @@
+"""Turns a pure physics function into a C++ Drake block with named ports.
+
+The force laws in this package are written once, with numpy operations, so the same
+function runs on floats (tests, post-processing) and on pydrake symbolic Expressions. From
+the symbolic form Drake builds a `SymbolicVectorSystem`, evaluated in C++ at every
+integrator stage at ~2 us instead of the ~10-30 us of a Python LeafSystem. The wrapper
+diagram gives the block named input and output ports, as Drake's own systems have.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.symbolic import Variable
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
+
+
+def symbolic_block(name, inputs, output_name, function, uses_time=False):
+    """A Diagram named `name` computing output = function(t, *inputs) in C++.
+
+    inputs: list of (port name, size); function receives numpy object arrays of symbolic
+    variables (and the time variable first when uses_time) and returns a sequence of
+    Expressions. Returns the Diagram; its ports carry the given names.
+    """
+    t = Variable("t")
+    symbols = [np.array([Variable(f"{port}[{i}]") for i in range(size)]) for port, size in inputs]
+    args = ([t] if uses_time else []) + symbols
+    outputs = [np.asarray(e).item() if np.ndim(e) == 0 else e for e in function(*args)]
+    flat_inputs = np.concatenate(symbols) if symbols else np.array([])
+    # A SymbolicVectorSystem without state aborts in DoCalcTimeDerivatives (drake 1.51:
+    # "dynamics_.size() > 0"), which every continuous step calls; one constant dummy
+    # state (derivative 0) avoids that and never changes the output.
+    dummy = Variable(f"{name}_unused_state")
+    kwargs = {"input": flat_inputs, "output": outputs, "state": [dummy], "dynamics": [0.0 * dummy]}
+    if uses_time:
+        kwargs["time"] = t
+    system = SymbolicVectorSystem(**kwargs)
+    system.set_name(f"{name}_law")
+    builder = DiagramBuilder()
+    builder.AddSystem(system)
+    if len(inputs) > 1:
+        mux = builder.AddSystem(Multiplexer([size for _, size in inputs]))
+        mux.set_name(f"{name}_inputs")
+        builder.Connect(mux.get_output_port(0), system.get_input_port(0))
+        for i, (port, _) in enumerate(inputs):
+            builder.ExportInput(mux.get_input_port(i), port)
+    elif inputs:
+        builder.ExportInput(system.get_input_port(0), inputs[0][0])
+    builder.ExportOutput(system.get_output_port(0), output_name)
+    diagram = builder.Build()
+    diagram.set_name(name)
+    return diagram
