@@ -75,13 +75,24 @@ def _check_value(path: str, tp, value):
             _check_value(f"{path}[{i}]", item_tp, item)
         return
     ok = {
-        float: isinstance(value, (int, float)) and not isinstance(value, bool),
+        # PyYAML reads 1e-12 (no dot) as a string; yaml_load_typed converts it with float().
+        float: (isinstance(value, (int, float)) and not isinstance(value, bool)) or _is_float_text(value),
         int: isinstance(value, int) and not isinstance(value, bool),
         bool: isinstance(value, bool),
         str: isinstance(value, str),
     }.get(tp, True)
     if not ok:
         raise ScenarioError(f"scenario key '{path}' = {value!r}: expected {_type_name(tp)}")
+
+
+def _is_float_text(value) -> bool:
+    if not isinstance(value, str):
+        return False
+    try:
+        float(value)
+    except ValueError:
+        return False
+    return True
 
 
 def _check_keys_and_types(schema, data: dict, prefix: str = ""):

@@ -10,7 +10,7 @@ diagram gives the block named input and output ports, as Drake's own systems hav
 from __future__ import annotations
 
 import numpy as np
-from pydrake.symbolic import Variable
+from pydrake.symbolic import Expression, Variable
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
 
@@ -23,10 +23,12 @@ def symbolic_block(name, inputs, output_name, function, uses_time=False):
     Expressions. Returns the Diagram; its ports carry the given names.
     """
     t = Variable("t")
-    symbols = [np.array([Variable(f"{port}[{i}]") for i in range(size)]) for port, size in inputs]
+    variables = [[Variable(f"{port}[{i}]") for i in range(size)] for port, size in inputs]
+    # Expressions (not bare Variables) so numpy's ufuncs dispatch to symbolic sin, cos, ...
+    symbols = [np.array([Expression(v) for v in vs]) for vs in variables]
     args = ([t] if uses_time else []) + symbols
     outputs = [np.asarray(e).item() if np.ndim(e) == 0 else e for e in function(*args)]
-    flat_inputs = np.concatenate(symbols) if symbols else np.array([])
+    flat_inputs = [v for vs in variables for v in vs]
     # A SymbolicVectorSystem without state aborts in DoCalcTimeDerivatives (drake 1.51:
     # "dynamics_.size() > 0"), which every continuous step calls; one constant dummy
     # state (derivative 0) avoids that and never changes the output.
