@@ -27,7 +27,10 @@ def symbolic_block(name, inputs, output_name, function, uses_time=False):
     # Expressions (not bare Variables) so numpy's ufuncs dispatch to symbolic sin, cos, ...
     symbols = [np.array([Expression(v) for v in vs]) for vs in variables]
     args = ([t] if uses_time else []) + symbols
-    outputs = [np.asarray(e).item() if np.ndim(e) == 0 else e for e in function(*args)]
+    # numpy checks the FPU flags after dispatching sin/cos/tanh to pydrake on object arrays
+    # and reports a spurious "invalid value"; nothing numeric happens at build time.
+    with np.errstate(invalid="ignore"):
+        outputs = [np.asarray(e).item() if np.ndim(e) == 0 else e for e in function(*args)]
     flat_inputs = [v for vs in variables for v in vs]
     # A SymbolicVectorSystem without state aborts in DoCalcTimeDerivatives (drake 1.51:
     # "dynamics_.size() > 0"), which every continuous step calls; one constant dummy

@@ -1,0 +1,142 @@
+"""Thrusters, allocation, joint motors, friction and sensors against analytic responses."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+
+from auvms_drake.allocation import allocate, allocation_matrix
+from auvms_drake.joint_friction import JointFriction
+from auvms_drake.scenario import JointFrictionConfig, SensorConfig, ThrusterConfig
+from auvms_drake.sensors import Sensors
+from conftest import make_scenario, run
+
+
+def test_thruster_step_response_is_first_order():
+    T = 0.25
+    scenario = make_scenario(f"thrusters.time_constant={T}", "open_loop.body_wrench_B=[40, 0, 0]", "duration=2")
+    _, series = run(scenario)
+    t = series["t"]
+    expected = 20.0 * (1.0 - np.exp(-t / T))  # each stern thruster carries half the surge
+    np.testing.assert_allclose(series["thrust"][:, 0], expected, atol=2e-4 * 20)
+    np.testing.assert_allclose(series["thrust"][:, 1], expected, atol=2e-4 * 20)
+    np.testing.assert_allclose(series["thrust"][:, 2:], 0.0, atol=1e-9)
+
+
+def test_joint_motor_step_response_is_first_order():
+    T = 0.05
+    scenario = make_scenario(f"joint_motors.time_constant={T}", "open_loop.joint_torques=[2.0, -1.0]", "duration=0.5")
+    sim, _ = run(scenario)
+    torque = sim.handles.joint_motors.GetOutputPort("torque").Eval(
+        sim.handles.joint_motors.GetMyContextFromRoot(sim.simulator.get_context()))
+    np.testing.assert_allclose(torque, np.array([2.0, -1.0]) * (1 - math.exp(-0.5 / T)), rtol=1e-4)
+
+
+def test_allocation_reproduces_every_feasible_wrench(rng):
+    cfg = ThrusterConfig()
+    B = allocation_matrix(cfg.units)
+    assert np.linalg.matrix_rank(B) == 3
+    B_pinv = np.linalg.pinv(B)
+    for _ in range(200):
+        wrench = rng.uniform(-1, 1, 3) * [50, 50, 10]
+        f, scale = allocate(B_pinv, wrench, 1e9)
+        np.testing.assert_allclose(B @ f, wrench, atol=1e-10)
+        assert scale == 1.0
+
+
+def test_saturation_keeps_wrench_direction(rng):
+    cfg = ThrusterConfig()
+    B = allocation_matrix(cfg.units)
+    B_pinv = np.linalg.pinv(B)
+    for _ in range(200):
+        wrench = rng.uniform(-1, 1, 3) * [1000, 1000, 300]
+        f, scale = allocate(B_pinv, wrench, cfg.max_thrust)
+        assert np.max(np.abs(f)) <= cfg.max_thrust + 1e-9
+        achieved = B @ f
+        if scale < 1.0:
+            assert np.max(np.abs(f)) == pytest.approx(cfg.max_thrust)
+        np.testing.assert_allclose(achieved, scale * wrench, atol=1e-9)  # same direction, shorter
+        assert achieved @ wrench > 0
+
+
+def test_saturation_is_reported_in_a_run():
+    scenario = make_scenario("open_loop.body_wrench_B=[500, 0, 0]", "duration=0.1")
+    _, series = run(scenario)
+    assert np.all(series["saturation_scale"] == pytest.approx(100.0 / 250.0))
+    assert np.max(np.abs(series["thrust"])) == pytest.approx(100.0)
+
+
+def _eval_friction(cfg, w):
+    block = JointFriction(cfg)
+    context = block.CreateDefaultContext()
+    block.GetInputPort("state").FixValue(context, np.r_[np.zeros(8), w])
+    return block.GetOutputPort("generalized_force").Eval(context)
+
+
+def test_friction_opposes_motion_with_configured_magnitude():
+    cfg = JointFrictionConfig(coulomb=[0.3, 0.1], viscous=[0.2, 0.05], smoothing_velocity=0.01)
+    for w in ([0.5, -2.0], [-1.0, 0.3]):
+        tau = _eval_friction(cfg, w)
+        np.testing.assert_allclose(tau[:3], 0.0)
+        for i in range(2):
+            expected = -(cfg.coulomb[i] * math.tanh(w[i] / 0.01) + cfg.viscous[i] * w[i])
+            assert tau[3 + i] == pytest.approx(expected, rel=1e-12)
+            assert tau[3 + i] * w[i] < 0
+            # Well above the smoothing velocity the Coulomb part has its full size.
+            assert abs(tau[3 + i]) == pytest.approx(cfg.coulomb[i] + cfg.viscous[i] * abs(w[i]), rel=1e-6)
+    np.testing.assert_allclose(_eval_friction(cfg, [0.0, 0.0]), 0.0)
+
+
+def _sensor_run(cfg, x_true, duration, initial=None, seed=0):
+    from pydrake.common import RandomGenerator
+
+    builder = DiagramBuilder()
+    source = builder.AddSystem(ConstantVectorSource(np.asarray(x_true, dtype=float)))
+    sensors = builder.AddSystem(Sensors(cfg))
+    builder.Connect(source.get_output_port(), sensors.GetInputPort("state"))
+    log_q = LogVectorOutput(sensors.GetOutputPort("q_measured"), builder, cfg.sample_period)
+    log_v = LogVectorOutput(sensors.GetOutputPort("v_measured"), builder, cfg.sample_period)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(seed))
+    simulator.AdvanceTo(duration)
+    ctx = simulator.get_context()
+    q = log_q.FindLog(ctx)
+    return q.sample_times(), np.hstack([q.data().T, log_v.FindLog(ctx).data().T])
+
+
+def test_sensor_noise_statistics_match_configuration():
+    cfg = SensorConfig(dynamics_enabled=False)
+    x_true = np.arange(10) * 0.1
+    _, z = _sensor_run(cfg, x_true, 100.0)
+    noise = z - x_true
+    sigma = np.array(cfg.noise_std_q + cfg.noise_std_v)
+    n = len(noise)
+    assert n > 9000
+    assert np.all(np.abs(noise.mean(axis=0)) < 5 * sigma / math.sqrt(n))
+    np.testing.assert_allclose(noise.std(axis=0), sigma, rtol=5 * math.sqrt(1 / (2 * n)))
+    # Channels are independent.
+    corr = np.corrcoef(noise.T)
+    assert np.max(np.abs(corr - np.eye(10))) < 5 / math.sqrt(n)
+
+
+def test_sensor_lag_is_first_order():
+    cfg = SensorConfig(noise_enabled=False, time_constant_q=[0.01, 0.02, 0.05, 0.1, 0.2])
+    t, z = _sensor_run(cfg, np.ones(10), 0.5)
+    tau = np.array(cfg.time_constant_q + cfg.time_constant_v)
+    np.testing.assert_allclose(z, 1 - np.exp(-t[:, None] / tau), atol=1e-4)
+
+
+def test_same_seed_same_run_other_seed_other_run():
+    base = ["sensors.noise_enabled=true", "sensors.dynamics_enabled=true",
+            "current=!GaussMarkovCurrent {time_constant: 5.0}", "drag.enabled=true", "duration=3"]
+    _, a = run(make_scenario(*base, "seed=7"))
+    _, b = run(make_scenario(*base, "seed=7"))
+    _, c = run(make_scenario(*base, "seed=8"))
+    for key in ("q", "q_measured", "v_measured", "current"):
+        np.testing.assert_array_equal(a[key], b[key])
+    assert not np.array_equal(a["q_measured"], c["q_measured"])
+    assert not np.array_equal(a["current"], c["current"])
