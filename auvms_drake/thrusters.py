@@ -32,6 +32,7 @@ class ThrustAllocator(LeafSystem):
         self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units))
         self._max = cfg.max_thrust
         n = len(cfg.units)
+        self.calls = 0
         self._wrench = self.DeclareVectorInputPort("body_wrench_B", 3)
         self._cmd = self.DeclareDiscreteState(n)
         self._scale = self.DeclareDiscreteState(np.ones(1))
@@ -41,6 +42,7 @@ class ThrustAllocator(LeafSystem):
         self.DeclareStateOutputPort("saturation_scale", self._scale)
 
     def _update(self, context, discrete_state):
+        self.calls += 1
         f, scale = allocate(self._B_pinv, self._wrench.Eval(context), self._max)
         discrete_state.set_value(self._cmd, f)
         discrete_state.get_mutable_vector(self._scale).SetAtIndex(0, scale)

@@ -25,8 +25,18 @@ def draw_path(meshcat, name: str, xy: np.ndarray, rgba, width=2.0, z=0.15):
     meshcat.SetLine(f"/paths/{name}", pts, width, Rgba(*rgba))
 
 
+def look_down_at(meshcat, xy: np.ndarray):
+    """Camera above the workspace, tilted a little, framing the whole planar path."""
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    span = max(float(np.max(hi - lo)), 2.0)
+    target = np.array([centre[0], centre[1], 0.0])
+    meshcat.SetCameraPose(target + np.array([0.0, -0.6 * span, 1.6 * span]), target)
+
+
 def recording_html(meshcat, visualizer, ee_xy, ee_desired_xy=None) -> str:
     """Publishes the recorded animation plus paths; returns the static HTML."""
+    look_down_at(meshcat, ee_xy if ee_desired_xy is None else np.vstack([ee_xy, ee_desired_xy]))
     draw_path(meshcat, "end_effector", ee_xy, (0.9, 0.15, 0.15, 1.0))
     if ee_desired_xy is not None:
         draw_path(meshcat, "desired", ee_desired_xy, (0.1, 0.6, 0.1, 1.0))

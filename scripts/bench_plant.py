@@ -1,0 +1,62 @@
+"""Benchmark: the 180 s open-loop paper scenario with every effect on.
+
+Prints and saves JSON (default scripts/results/bench_plant.json): wall time of
+Simulator.AdvanceTo (best of --repeat), real-time factor, integrator steps and derivative
+evaluations, and calls per Python system. No Meshcat, no output files: simulation only.
+
+    python scripts/bench_plant.py [--repeat 3] [--duration 180] [--out FILE]
+"""
+
+import argparse
+import json
+import pathlib
+import platform
+
+from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.simulate import advance, build_simulation
+
+
+def measure(duration):
+    scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}"])
+    sim = build_simulation(scenario)
+    for system in sim.handles.python_systems:
+        system.calls = 0
+    wall = advance(sim, duration)
+    integrator = sim.simulator.get_integrator()
+    return {
+        "wall_time_s": wall,
+        "steps": integrator.get_num_steps_taken(),
+        "derivative_evaluations": integrator.get_num_derivative_evaluations(),
+        "python_system_calls": {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems},
+    }
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--duration", type=float, default=180.0)
+    parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench_plant.json"))
+    args = parser.parse_args()
+    runs = [measure(args.duration) for _ in range(args.repeat)]
+    best = min(runs, key=lambda r: r["wall_time_s"])
+    result = {
+        "benchmark": "open-loop paper scenario, every effect on",
+        "simulated_s": args.duration,
+        "wall_time_s_best": best["wall_time_s"],
+        "wall_time_s_all": [r["wall_time_s"] for r in runs],
+        "realtime_factor": args.duration / best["wall_time_s"],
+        "target_realtime_factor": 60.0,
+        "steps": best["steps"],
+        "derivative_evaluations": best["derivative_evaluations"],
+        "us_per_derivative_evaluation": 1e6 * best["wall_time_s"] / best["derivative_evaluations"],
+        "python_system_calls": best["python_system_calls"],
+        "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine()},
+    }
+    out = pathlib.Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
