@@ -3,10 +3,10 @@
 Both act on the velocity relative to the current and need the same kinematics, and added
 mass must see the sum of every other force at the same instant, drag included. One block
 therefore evaluates both laws in one pass: measured on the 180 s paper run, two separate
-Python blocks cost ~74 us per integrator stage, this one ~35 us (see docs/modeling.md).
+Python blocks cost ~74 us per integrator stage, this one ~64 us (see docs/modeling.md).
 Either effect can be switched off in the scenario.
 
-    tau_H = -D(nu_r) nu_r  +  tau_A(q, v, current, tau_applied - D(nu_r) nu_r ... )
+    tau_H = tau_D + tau_A(q, v, V_c, tau_applied + tau_D),   tau_D = -J' D(nu_r) nu_r
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
     input  state (10)             plant [q; v]: m, rad, m/s, rad/s
