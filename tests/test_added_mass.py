@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from auvms_drake import kinematics
+from auvms_drake.simulate import build_simulation
 from conftest import make_scenario, plant_acceleration, run
 
 PAPER = (30.0, 80.0, 30.0)
@@ -12,6 +13,13 @@ PAPER = (30.0, 80.0, 30.0)
 def _hull_jacobian(psi):
     c, s = np.cos(psi), np.sin(psi)
     return np.array([[c, s, 0, 0, 0], [-s, c, 0, 0, 0], [0, 0, 1, 0, 0]], dtype=float)
+
+
+def _initial_acceleration(scenario):
+    """The built simulation and the plant's v' at t = 0."""
+    sim = build_simulation(scenario)
+    sim.simulator.Initialize()
+    return sim, plant_acceleration(sim)
 
 
 def _augmented_mass(sim, hull_added):
@@ -34,11 +42,7 @@ def test_body_frame_acceleration_from_rest_is_yaw_independent_and_exact(scale):
             f"initial.psi={psi}",
             f"open_loop.body_wrench_B={wrench_B.tolist()}",
         )
-        from auvms_drake.simulate import build_simulation
-
-        sim = build_simulation(scenario)
-        sim.simulator.Initialize()
-        vdot = plant_acceleration(sim)
+        sim, vdot = _initial_acceleration(scenario)
         M_aug, J = _augmented_mass(sim, added)
         expected = np.linalg.solve(M_aug, J.T @ wrench_B)
         np.testing.assert_allclose(vdot, expected, atol=1e-10)
@@ -61,11 +65,7 @@ def test_munk_moment_sign_and_size():
             f"initial.psi={psi}",
             f"initial.v=[{c * u - s * v}, {s * u + c * v}, 0, 0, 0]",
         )
-        from auvms_drake.simulate import build_simulation
-
-        sim = build_simulation(scenario)
-        sim.simulator.Initialize()
-        vdot = plant_acceleration(sim)
+        sim, vdot = _initial_acceleration(scenario)
         M_aug, _ = _augmented_mass(sim, PAPER)
         plant = sim.handles.plant
         ctx = plant.GetMyContextFromRoot(sim.simulator.get_context())
