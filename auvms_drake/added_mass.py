@@ -51,8 +51,8 @@ def munk_moment(u_r, v_r, a):
 
 
 def _body_terms(q, v, v_r, body, a, params):
-    """(J_b, M_A J_b, b_b) for one link body with diagonal added mass a."""
-    k = {"link1": 1, "link2": 2}[body]
+    """(J_b, M_A J_b, b_b) for one body with diagonal added mass a, by its Jacobians."""
+    k = {"hull": 0, "link1": 1, "link2": 2}[body]
     ang = q[2] + (q[3] if k >= 1 else 0.0) + (q[4] if k >= 2 else 0.0)
     rate = v[2] + (v[3] if k >= 1 else 0.0) + (v[4] if k >= 2 else 0.0)
     c, s = math.cos(ang), math.sin(ang)
@@ -74,35 +74,22 @@ def _body_terms(q, v, v_r, body, a, params):
     return Jb, A[:, None] * Jb, Jb.T @ (A * jdot_vr + coriolis_added_mass(nu_r, a))
 
 
-def added_mass_force(q, v, current_W, tau_other, hull, links, params: RigidBodyParams):
+def added_mass_force(q, v, current_W, tau_other, bodies, params: RigidBodyParams):
     """tau_A and the resulting true acceleration v' for one state (see module docstring).
 
-    hull: (a11, a22, a66) of the hull; links: dict body name -> (a11, a22, a66), only the
-    bodies with non-zero added mass.
+    bodies: dict body name ('hull', 'link1', 'link2') -> diagonal added mass (a11, a22,
+    a66). Written with the general body Jacobians: the reference the fast path in
+    hydrodynamics.py is tested against, and the path used when links carry added mass.
     """
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
     M, Cv = mass_matrix_and_bias(q, v, params)
-    c, s = math.cos(q[2]), math.sin(q[2])
-    xr, yr = v[0] - current_W[0], v[1] - current_W[1]
-    u, w, r = c * xr + s * yr, -s * xr + c * yr, v[2]
-    a11, a22, a66 = hull
-    # Hull: J = [[c, s, 0..], [-s, c, 0..], [0, 0, 1, 0, 0]], Jdot v_r = [r w, -r u, 0].
-    fb0 = a11 * (r * w) - a22 * w * r  # M_A Jdot v_r + C_A nu_r, surge
-    fb1 = a22 * (-r * u) + a11 * u * r  # sway
-    fb2 = (a22 - a11) * u * w  # yaw (Munk)
-    b = np.zeros(5)
-    b[0] = c * fb0 - s * fb1
-    b[1] = s * fb0 + c * fb1
-    b[2] = fb2
+    v_r = np.array([v[0] - current_W[0], v[1] - current_W[1], v[2], v[3], v[4]])
     K = np.zeros((5, 5))
-    K[0, 0] = a11 * c * c + a22 * s * s
-    K[1, 1] = a11 * s * s + a22 * c * c
-    K[0, 1] = K[1, 0] = (a11 - a22) * c * s
-    K[2, 2] = a66
-    if links:
-        v_r = np.array([xr, yr, v[2], v[3], v[4]])
-        for body, a in links.items():
-            Jb, MJ, bb = _body_terms(q, v, v_r, body, a, params)
-            K += Jb.T @ MJ
-            b += bb
-    vdot = np.linalg.solve(M + K, tau_other - Cv - b)
+    b = np.zeros(5)
+    for body, a in bodies.items():
+        Jb, MJ, bb = _body_terms(q, v, v_r, body, a, params)
+        K += Jb.T @ MJ
+        b += bb
+    vdot = np.linalg.solve(M + K, np.asarray(tau_other, dtype=float) - Cv - b)
     return -(K @ vdot) - b, vdot

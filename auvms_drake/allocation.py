@@ -26,11 +26,16 @@ def allocation_matrix(units) -> np.ndarray:
     return np.array(cols).T
 
 
-def allocate(B_pinv: np.ndarray, wrench_B, max_thrust: float):
-    """(thrusts, scale) for a desired body wrench; scale < 1 when saturation shrank it."""
-    f = B_pinv @ np.asarray(wrench_B, dtype=float)
-    peak = max(abs(x) for x in f.tolist()) if f.size else 0.0
+def allocate(B_pinv, wrench_B, max_thrust: float):
+    """(thrusts, scale) for a desired body wrench; scale < 1 when saturation shrank it.
+
+    B_pinv is the n x 3 pseudo-inverse (array or nested sequence); plain float math, since
+    this runs at every control step.
+    """
+    X, Y, N = (float(w) for w in wrench_B)
+    f = [r[0] * X + r[1] * Y + r[2] * N for r in (B_pinv.tolist() if hasattr(B_pinv, "tolist") else B_pinv)]
+    peak = max(abs(x) for x in f) if f else 0.0
     if peak > max_thrust:
         scale = max_thrust / peak
-        return f * scale, scale
-    return f, 1.0
+        return np.array([x * scale for x in f]), scale
+    return np.array(f), 1.0

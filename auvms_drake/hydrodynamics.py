@@ -2,11 +2,17 @@
 
 Both act on the velocity relative to the current and need the same kinematics, and added
 mass must see the sum of every other force at the same instant, drag included. One block
-therefore evaluates both laws in one pass: measured on the 180 s paper run, two separate
-Python blocks cost ~74 us per integrator stage, this one ~64 us (see docs/modeling.md).
-Either effect can be switched off in the scenario.
+therefore evaluates both in one pass:
 
     tau_H = tau_D + tau_A(q, v, V_c, tau_applied + tau_D),   tau_D = -J' D(nu_r) nu_r
+
+This block runs at every integrator stage, so it has a hand-expanded scalar path
+(`HullAddedMassFastPath`) for the paper's case (added mass on the hull only): the link
+Jacobian columns are computed once and shared by drag, M(q), C(q, v) v and the Schur
+complement solve of (M + K) v' = rhs. Tests hold it equal to the general laws
+`drag_generalized_force` + `added_mass_force` (1e-10), which are used when the links carry
+added mass. Measured in the 180 s paper run: ~64 us per call with the general laws, ~20 us
+with the fast path (scripts/bench_plant.py, docs/modeling.md).
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
     input  state (10)             plant [q; v]: m, rad, m/s, rad/s
@@ -18,12 +24,177 @@ Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
 
 from __future__ import annotations
 
+import math
+
 from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.added_mass import added_mass_force
 from auvms_drake.drag import SCALAR_OPS, drag_generalized_force
 from auvms_drake.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
+
+_cos, _sin = math.cos, math.sin
+
+
+class HullAddedMassFastPath:
+    """Drag (hull and links) plus exact hull added mass, in straight-line float math."""
+
+    def __init__(self, drag: HydrodynamicDragConfig | None, hull_added, params: RigidBodyParams):
+        p = params
+        self.p = p
+        self.drag = drag is not None
+        d = drag or HydrodynamicDragConfig(link1=[0, 0, 0], link2=[0, 0, 0])
+        self.hull = (d.Xu, d.Xuu, d.Yv, d.Yvv, d.Yr, d.Yrr, d.Nv, d.Nvv, d.Nr, d.Nrr)
+        self.link1 = tuple(float(c) for c in d.link1)
+        self.link2 = tuple(float(c) for c in d.link2)
+        self.a = tuple(float(a) for a in hull_added)
+        self.mass = p.m + p.m1 + p.m2
+        # Rotational inertia seen by (psi, th1, th2): body k turns with the angle a_k.
+        self.rot = (
+            p.Iz + p.Iz1 + p.Iz2, p.Iz1 + p.Iz2, p.Iz2,
+            p.Iz1 + p.Iz2, p.Iz2, p.Iz2,
+        )
+
+    def __call__(self, x, vc, tau):
+        """Generalized hydrodynamic force (list of 5) for state x, current vc, applied tau."""
+        p = self.p
+        _, _, q2, q3, q4, v0, v1, w0, v3, v4 = x
+        a1 = q2 + q3
+        a2 = a1 + q4
+        c0, s0, c1, s1, c2, s2 = _cos(q2), _sin(q2), _cos(a1), _sin(a1), _cos(a2), _sin(a2)
+        w1 = w0 + v3
+        w2 = w1 + v4
+        rx, ry = v0 - vc[0], v1 - vc[1]
+
+        # d p / d a_j = l_j e'(a_j) for the link centres (link 1: Lv, Lc1; link 2: Lv, L1, Lc2).
+        e0x, e0y = -p.Lv * s0, p.Lv * c0
+        g1x, g1y = -p.Lc1 * s1, p.Lc1 * c1
+        h1x, h1y = -p.L1 * s1, p.L1 * c1
+        h2x, h2y = -p.Lc2 * s2, p.Lc2 * c2
+        # Jacobian columns (psi, th1, th2) of link centre 1 (P1) and 2 (P2); P1 th2 = 0.
+        P1a = (e0x + g1x, e0y + g1y)
+        P1b = (g1x, g1y)
+        P2a = (e0x + h1x + h2x, e0y + h1y + h2y)
+        P2b = (h1x + h2x, h1y + h2y)
+        P2c = (h2x, h2y)
+
+        # ---- drag, eq. in drag.py
+        f0 = f1 = f2 = f3 = f4 = 0.0
+        u = c0 * rx + s0 * ry
+        vv = -s0 * rx + c0 * ry
+        if self.drag:
+            Xu, Xuu, Yv, Yvv, Yr, Yrr, Nv, Nvv, Nr, Nrr = self.hull
+            X = -(Xu * u + Xuu * abs(u) * u)
+            Y = -(Yv * vv + Yvv * abs(vv) * vv + Yr * w0 + Yrr * abs(w0) * w0)
+            f2 = -(Nv * vv + Nvv * abs(vv) * vv + Nr * w0 + Nrr * abs(w0) * w0)
+            f0 = c0 * X - s0 * Y
+            f1 = s0 * X + c0 * Y
+            da, dn, dw = self.link1
+            if da or dn or dw:
+                px = rx + P1a[0] * w0 + g1x * v3
+                py = ry + P1a[1] * w0 + g1y * v3
+                ub, vb = c1 * px + s1 * py, -s1 * px + c1 * py
+                Fx = -(c1 * da * ub - s1 * dn * vb)
+                Fy = -(s1 * da * ub + c1 * dn * vb)
+                t = -dw * w1
+                f0 += Fx
+                f1 += Fy
+                f2 += Fx * P1a[0] + Fy * P1a[1] + t
+                f3 += Fx * P1b[0] + Fy * P1b[1] + t
+            da, dn, dw = self.link2
+            if da or dn or dw:
+                px = rx + P2a[0] * w0 + P2b[0] * v3 + h2x * v4
+                py = ry + P2a[1] * w0 + P2b[1] * v3 + h2y * v4
+                ub, vb = c2 * px + s2 * py, -s2 * px + c2 * py
+                Fx = -(c2 * da * ub - s2 * dn * vb)
+                Fy = -(s2 * da * ub + c2 * dn * vb)
+                t = -dw * w2
+                f0 += Fx
+                f1 += Fy
+                f2 += Fx * P2a[0] + Fy * P2a[1] + t
+                f3 += Fx * P2b[0] + Fy * P2b[1] + t
+                f4 += Fx * P2c[0] + Fy * P2c[1] + t
+
+        # ---- M(q) + K(q): 2x2 block A (x, y), 2x3 block B, 3x3 block D (psi, th1, th2)
+        m1, m2 = p.m1, p.m2
+        a11, a22, a66 = self.a
+        A00 = self.mass + a11 * c0 * c0 + a22 * s0 * s0
+        A11 = self.mass + a11 * s0 * s0 + a22 * c0 * c0
+        A01 = (a11 - a22) * c0 * s0
+        B0 = (m1 * P1a[0] + m2 * P2a[0], m1 * P1b[0] + m2 * P2b[0], m2 * P2c[0])
+        B1 = (m1 * P1a[1] + m2 * P2a[1], m1 * P1b[1] + m2 * P2b[1], m2 * P2c[1])
+        r = self.rot
+        D00 = m1 * (P1a[0] ** 2 + P1a[1] ** 2) + m2 * (P2a[0] ** 2 + P2a[1] ** 2) + r[0] + a66
+        D01 = m1 * (P1a[0] * P1b[0] + P1a[1] * P1b[1]) + m2 * (P2a[0] * P2b[0] + P2a[1] * P2b[1]) + r[1]
+        D02 = m2 * (P2a[0] * P2c[0] + P2a[1] * P2c[1]) + r[2]
+        D11 = m1 * (P1b[0] ** 2 + P1b[1] ** 2) + m2 * (P2b[0] ** 2 + P2b[1] ** 2) + r[3]
+        D12 = m2 * (P2b[0] * P2c[0] + P2b[1] * P2c[1]) + r[4]
+        D22 = m2 * (P2c[0] ** 2 + P2c[1] ** 2) + r[5]
+
+        # ---- C(q, v) v from the centripetal accelerations of the link centres
+        A1x = -(p.Lv * c0 * w0 * w0 + p.Lc1 * c1 * w1 * w1)
+        A1y = -(p.Lv * s0 * w0 * w0 + p.Lc1 * s1 * w1 * w1)
+        A2x = -(p.Lv * c0 * w0 * w0 + p.L1 * c1 * w1 * w1 + p.Lc2 * c2 * w2 * w2)
+        A2y = -(p.Lv * s0 * w0 * w0 + p.L1 * s1 * w1 * w1 + p.Lc2 * s2 * w2 * w2)
+        C0 = m1 * A1x + m2 * A2x
+        C1 = m1 * A1y + m2 * A2y
+        C2 = m1 * (P1a[0] * A1x + P1a[1] * A1y) + m2 * (P2a[0] * A2x + P2a[1] * A2y)
+        C3 = m1 * (P1b[0] * A1x + P1b[1] * A1y) + m2 * (P2b[0] * A2x + P2b[1] * A2y)
+        C4 = m2 * (P2c[0] * A2x + P2c[1] * A2y)
+
+        # ---- hull added-mass velocity terms b = J'(M_A Jdot v_r + C_A nu_r)
+        fb0 = (a11 - a22) * w0 * vv
+        fb1 = (a11 - a22) * w0 * u
+        b0 = c0 * fb0 - s0 * fb1
+        b1 = s0 * fb0 + c0 * fb1
+        b2 = (a22 - a11) * u * vv
+
+        # ---- solve (M + K) v' = tau + f - C v - b by the Schur complement of A
+        r0 = tau[0] + f0 - C0 - b0
+        r1 = tau[1] + f1 - C1 - b1
+        r2 = tau[2] + f2 - C2 - b2
+        r3 = tau[3] + f3 - C3
+        r4 = tau[4] + f4 - C4
+        det = A00 * A11 - A01 * A01
+        i00, i01, i11 = A11 / det, -A01 / det, A00 / det
+        # A^-1 B (2 x 3) and A^-1 r_a
+        G0 = [i00 * B0[j] + i01 * B1[j] for j in range(3)]
+        G1 = [i01 * B0[j] + i11 * B1[j] for j in range(3)]
+        y0 = i00 * r0 + i01 * r1
+        y1 = i01 * r0 + i11 * r1
+        S00 = D00 - (B0[0] * G0[0] + B1[0] * G1[0])
+        S01 = D01 - (B0[0] * G0[1] + B1[0] * G1[1])
+        S02 = D02 - (B0[0] * G0[2] + B1[0] * G1[2])
+        S11 = D11 - (B0[1] * G0[1] + B1[1] * G1[1])
+        S12 = D12 - (B0[1] * G0[2] + B1[1] * G1[2])
+        S22 = D22 - (B0[2] * G0[2] + B1[2] * G1[2])
+        z0 = r2 - (B0[0] * y0 + B1[0] * y1)
+        z1 = r3 - (B0[1] * y0 + B1[1] * y1)
+        z2 = r4 - (B0[2] * y0 + B1[2] * y1)
+        # symmetric 3 x 3 solve by cofactors
+        k00 = S11 * S22 - S12 * S12
+        k01 = S02 * S12 - S01 * S22
+        k02 = S01 * S12 - S02 * S11
+        k11 = S00 * S22 - S02 * S02
+        k12 = S01 * S02 - S00 * S12
+        k22 = S00 * S11 - S01 * S01
+        dS = S00 * k00 + S01 * k01 + S02 * k02
+        acc2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
+        acc3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
+        acc4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
+        acc0 = y0 - (G0[0] * acc2 + G0[1] * acc3 + G0[2] * acc4)
+        acc1 = y1 - (G1[0] * acc2 + G1[1] * acc3 + G1[2] * acc4)
+
+        # ---- tau_A = -K v' - b, K on (x, y, psi) only
+        K00 = A00 - self.mass
+        K11 = A11 - self.mass
+        return [
+            f0 - (K00 * acc0 + A01 * acc1) - b0,
+            f1 - (A01 * acc0 + K11 * acc1) - b1,
+            f2 - a66 * acc2 - b2,
+            f3,
+            f4,
+        ]
 
 
 class Hydrodynamics(LeafSystem):
@@ -32,15 +203,18 @@ class Hydrodynamics(LeafSystem):
     def __init__(self, drag: HydrodynamicDragConfig, added_mass: AddedMassConfig, params: RigidBodyParams):
         super().__init__()
         self._drag = drag if drag.enabled else None
-        self._hull = tuple(float(a) for a in added_mass.hull) if added_mass.enabled else None
-        self._links = {}
+        self._bodies = {}
         if added_mass.enabled:
-            self._links = {
+            self._bodies = {
                 name: tuple(float(a) for a in values)
-                for name, values in (("link1", added_mass.link1), ("link2", added_mass.link2))
+                for name, values in (("hull", added_mass.hull), ("link1", added_mass.link1), ("link2", added_mass.link2))
                 if any(values)
             }
         self._params = params
+        # The fast path covers the paper's case: added mass on the hull alone (or none).
+        self._fast = None
+        if set(self._bodies) <= {"hull"}:
+            self._fast = HullAddedMassFastPath(self._drag, self._bodies.get("hull", (0.0, 0.0, 0.0)), params)
         self.calls = 0
         self._state = self.DeclareVectorInputPort("state", 10)
         self._current = self.DeclareVectorInputPort("current_W", 2)
@@ -49,18 +223,19 @@ class Hydrodynamics(LeafSystem):
 
     def _calc(self, context, output):
         self.calls += 1
-        x = self._state.Eval(context)
-        current = self._current.Eval(context)
-        q, v = x[:5], x[5:]
-        force = None
-        if self._drag is not None:
-            xl = x.tolist()
-            force = drag_generalized_force(xl[:5], xl[5:], current.tolist(), self._drag, self._params, SCALAR_OPS)
-        if self._hull is None:
-            output.SetFromVector(force if force is not None else [0.0] * 5)
+        x = self._state.Eval(context).tolist()
+        current = self._current.Eval(context).tolist()
+        force = [0.0] * 5
+        if not self._bodies:  # drag only: the applied forces do not matter
+            if self._drag is not None:
+                force = drag_generalized_force(x[:5], x[5:], current, self._drag, self._params, SCALAR_OPS)
+            output.SetFromVector(force)
             return
-        tau_other = self._tau_applied.Eval(context)
-        if force is not None:
-            tau_other = tau_other + force
-        tau_a, _ = added_mass_force(q, v, current, tau_other, self._hull, self._links, self._params)
-        output.SetFromVector(tau_a if force is None else tau_a + force)
+        if self._fast is not None:
+            output.SetFromVector(self._fast(x, current, self._tau_applied.Eval(context).tolist()))
+            return
+        if self._drag is not None:
+            force = drag_generalized_force(x[:5], x[5:], current, self._drag, self._params, SCALAR_OPS)
+        tau_other = [t + f for t, f in zip(self._tau_applied.Eval(context).tolist(), force)]
+        tau_a, _ = added_mass_force(x[:5], x[5:], current, tau_other, self._bodies, self._params)
+        output.SetFromVector([f + a for f, a in zip(force, tau_a)])

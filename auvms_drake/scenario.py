@@ -214,13 +214,16 @@ class InitialCondition:
 
 
 def _default_simulator_config():
-    # RK3 with error control; the 10 ms cap matches the controller and log period so an
-    # uncontrolled run takes the same steps as a controlled one.
+    # OPEN: third-order Runge-Kutta at a fixed 10 ms step, the control and log period
+    # (the controller forces a step boundary there anyway). Measured by
+    # scripts/integrator_accuracy.py against RK5 at accuracy 1e-10: end-effector error
+    # ~3e-6 m after 60 s, a thousand times below the paper's tracking errors, for ~20 %
+    # less time than error-controlled RK3. Set use_error_control: true for that.
     return SimulatorConfig(
         integration_scheme="runge_kutta3",
         max_step_size=0.01,
         accuracy=1e-4,
-        use_error_control=True,
+        use_error_control=False,
     )
 
 

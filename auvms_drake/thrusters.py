@@ -29,7 +29,7 @@ class ThrustAllocator(LeafSystem):
 
     def __init__(self, cfg: ThrusterConfig, period: float):
         super().__init__()
-        self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units))
+        self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units)).tolist()
         self._max = cfg.max_thrust
         n = len(cfg.units)
         self.calls = 0
@@ -43,7 +43,7 @@ class ThrustAllocator(LeafSystem):
 
     def _update(self, context, discrete_state):
         self.calls += 1
-        f, scale = allocate(self._B_pinv, self._wrench.Eval(context), self._max)
+        f, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
         discrete_state.set_value(self._cmd, f)
         discrete_state.get_mutable_vector(self._scale).SetAtIndex(0, scale)
 

@@ -129,3 +129,25 @@ def test_energy_never_increases_with_damping():
     energy = _kinetic_energy(series, PAPER)
     assert np.all(np.diff(energy) <= 1e-12 * energy[0])
     assert energy[-1] < 0.05 * energy[0]
+
+
+def test_energy_conserved_with_added_mass_on_the_links_too():
+    """The general path (link added mass, strip-theory size) is exact as well."""
+    links = {"link1": [0.3, 0.9, 0.005], "link2": [0.1, 0.4, 0.002]}
+    scenario = make_scenario(
+        "added_mass.enabled=true", f"added_mass.link1={links['link1']}", f"added_mass.link2={links['link2']}",
+        "initial.v=[0.3, -0.2, 0.2, 0.5, -0.4]", "duration=5", *ACCURATE,
+    )
+    _, series = run(scenario)
+    params = kinematics.RigidBodyParams()
+    energy = []
+    for q, v in zip(series["q"], series["v"]):
+        M = kinematics.mass_matrix(q, params)
+        J = _hull_jacobian(q[2])
+        M = M + J.T @ np.diag(PAPER) @ J
+        for body, a in links.items():
+            Jb = kinematics.body_velocity_jacobian(q, body, params)
+            M = M + Jb.T @ np.diag(a) @ Jb
+        energy.append(0.5 * v @ M @ v)
+    energy = np.array(energy)
+    assert np.max(np.abs(energy - energy[0])) / energy[0] < 1e-8
