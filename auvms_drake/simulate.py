@@ -77,13 +77,14 @@ def _set_initial_conditions(diagram, context, handles, scenario: Scenario):
 def _install_divergence_monitor(simulator, plant):
     plant_context = plant.GetMyContextFromRoot(simulator.get_context())
     limit = DIVERGENCE_SPEED**2
+    ok = EventStatus.Succeeded()  # reused: the monitor runs at every step
 
     def monitor(root_context):
         v = plant.GetVelocities(plant_context)
         # One dot product per step: NaN fails the comparison too.
-        if not float(v @ v) < limit:
-            return EventStatus.Failed(plant, f"state not finite or faster than {DIVERGENCE_SPEED:g}")
-        return EventStatus.Succeeded()
+        if float(v @ v) < limit:
+            return ok
+        return EventStatus.Failed(plant, f"state not finite or faster than {DIVERGENCE_SPEED:g}")
 
     simulator.set_monitor(monitor)
 

@@ -44,7 +44,7 @@ class ThrustAllocator(LeafSystem):
     def _update(self, context, discrete_state):
         self.calls += 1
         f, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
-        discrete_state.set_value(self._cmd, f)
+        discrete_state.get_mutable_vector(self._cmd).SetFromVector(f)
         discrete_state.get_mutable_vector(self._scale).SetAtIndex(0, scale)
 
 
