@@ -1,10 +1,12 @@
 """The `auvms` command line.
 
-    auvms run [--scenario NAME|FILE] [--controller none] [--out DIR] [--set KEY=VALUE ...]
+    auvms run [--scenario NAME|FILE] [--controller proposed|nl-pid|l-pid|none] [--out DIR]
+              [--set KEY=VALUE ...]
               [--duration S] [--seed N] [--meshcat] [--no-recording]
     auvms scenario show NAME|FILE [--set KEY=VALUE ...]
     auvms scenario list
-    auvms diagram [--out DIR] [--scenario NAME|FILE]
+    auvms table2 [--scenario NAME|FILE] [--out DIR]
+    auvms diagram [--out DIR] [--scenario NAME|FILE] [--controller ...]
 
 Bad input exits with status 2 and one line naming the key and value; a diverging run exits
 with status 1 and names the time; nothing is written unless the run completes.
@@ -26,7 +28,7 @@ from auvms_drake.scenario_io import (
     load_scenario,
 )
 
-CONTROLLERS = ("none",)
+CONTROLLERS = ("proposed", "nl-pid", "l-pid", "none")
 
 
 def _resolved_scenario(args):
@@ -53,31 +55,38 @@ def render_diagram(diagram, directory) -> list[pathlib.Path]:
 
 
 def cmd_run(args) -> int:
-    from auvms_drake.outputs import atomic_directory, write_json, write_timeseries
-    from auvms_drake.simulate import advance, build_simulation, open_loop_metrics, timeseries
-    from auvms_drake.visualization import recording_html, start_meshcat
+    from auvms_drake.outputs import atomic_directory
+    from auvms_drake.runner import simulate_run, write_run
+    from auvms_drake.visualization import start_meshcat
 
     scenario = _resolved_scenario(args)
-    meshcat = start_meshcat() if (args.meshcat or not args.no_recording) else None
+    record = not args.no_recording
+    meshcat = start_meshcat() if (args.meshcat or record) else None
     if args.meshcat:
         print(f"Meshcat: {meshcat.web_url()}", flush=True)
-    sim = build_simulation(scenario, controller=args.controller, meshcat=meshcat)
-    if sim.visualizer is not None and not args.no_recording:
-        sim.visualizer.StartRecording(set_transforms_while_recording=args.meshcat)
-    wall = advance(sim, scenario.duration)
-    series = timeseries(sim)
-    metrics = open_loop_metrics(series, wall, scenario.duration)
+    sim, series, metrics = simulate_run(scenario, args.controller, meshcat=meshcat, record=record)
     with atomic_directory(args.out) as tmp:
-        write_timeseries(tmp, series)
-        write_json(tmp / "metrics.json", metrics)
-        (tmp / "scenario.yaml").write_text(dump_scenario(scenario))
-        if sim.visualizer is not None and not args.no_recording:
-            (tmp / "recording.html").write_text(recording_html(meshcat, sim.visualizer, series["ee"]))
-        render_diagram(sim.diagram, tmp)
+        write_run(tmp, scenario, args.controller, sim, series, metrics, meshcat=meshcat, record=record)
+    wall = metrics["wall_time_s"]
+    summary = ""
+    if "tracking" in metrics:
+        tr = metrics["tracking"]
+        summary = f"; max error x {1000 * tr['x']['max_error']:.2f} mm, y {1000 * tr['y']['max_error']:.2f} mm"
     print(
-        f"simulated {scenario.duration:g} s in {wall:.2f} s ({metrics['realtime_factor']:.0f}x real time); "
-        f"outputs in {args.out}"
+        f"{args.controller}: simulated {scenario.duration:g} s in {wall:.2f} s "
+        f"({metrics['realtime_factor']:.0f}x real time){summary}; outputs in {args.out}"
     )
+    return 0
+
+
+def cmd_table2(args) -> int:
+    from auvms_drake.runner import table2
+
+    scenario = _resolved_scenario(args)
+    results = table2(scenario, args.out)
+    for name, axes in results.items():
+        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
+    print(f"table in {args.out}/table2.md")
     return 0
 
 
@@ -121,7 +130,7 @@ def _parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate a scenario and write its outputs")
     scenario_args(run)
-    run.add_argument("--controller", default="none", choices=CONTROLLERS)
+    run.add_argument("--controller", default="proposed", choices=CONTROLLERS)
     run.add_argument("--out", default="out/run", help="output folder (replaced whole on success)")
     run.add_argument("--duration", type=float, help="simulated seconds (overrides the scenario)")
     run.add_argument("--seed", type=int, help="random seed (overrides the scenario)")
@@ -134,9 +143,16 @@ def _parser() -> argparse.ArgumentParser:
     scenario_args(scen, positional=True)
     scen.set_defaults(func=cmd_scenario)
 
+    t2 = sub.add_parser("table2", help="the paper's Table 2: three controllers on one scenario")
+    scenario_args(t2)
+    t2.add_argument("--out", default="out/table2")
+    t2.add_argument("--duration", type=float, help="simulated seconds (overrides the scenario)")
+    t2.add_argument("--seed", type=int, help="random seed (overrides the scenario)")
+    t2.set_defaults(func=cmd_table2)
+
     diag = sub.add_parser("diagram", help="render the top-level diagram graph")
     scenario_args(diag)
-    diag.add_argument("--controller", default="none", choices=CONTROLLERS)
+    diag.add_argument("--controller", default="proposed", choices=CONTROLLERS)
     diag.add_argument("--out", default="diagrams")
     diag.set_defaults(func=cmd_diagram)
     return parser

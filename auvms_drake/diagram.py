@@ -69,7 +69,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
     current = builder.AddSystem(OceanCurrent(scenario.current))
     disturbance = None
     if scenario.disturbance.enabled:
-        disturbance = builder.AddSystem(ExternalDisturbance(scenario.disturbance))
+        disturbance = builder.AddSystem(ExternalDisturbance(scenario.disturbance, params))
         if not is_constant_world(scenario.disturbance):
             builder.Connect(state, disturbance.GetInputPort("state"))
 
@@ -149,6 +149,7 @@ class Loggers:
     thrust: object
     current: object
     saturation_scale: object
+    diagnostics: object = None
 
 
 def add_loggers(builder: DiagramBuilder, handles: AuvmsPlantHandles, period: float) -> Loggers:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.added_mass import added_mass_force
@@ -55,8 +56,14 @@ class HullAddedMassFastPath:
             p.Iz1 + p.Iz2, p.Iz2, p.Iz2,
         )
 
-    def __call__(self, x, vc, tau):
-        """Generalized hydrodynamic force (list of 5) for state x, current vc, applied tau."""
+    def terms(self, x, vc):
+        """Blocks of M + K and the velocity terms, for state x in current vc.
+
+        Returns (A00, A01, A11, B0, B1, D, f, Cv, b): M + K = [[A, B], [B', D]] with A the
+        x-y block, B0/B1 its rows over (psi, th1, th2), D = (D00, D01, D02, D11, D12, D22);
+        f the drag force (5), Cv the rigid-body Coriolis term (5) and b the hull's
+        added-mass velocity term (3, on x, y, psi), so that (M + K) v' = tau + f - Cv - b.
+        """
         p = self.p
         _, _, q2, q3, q4, v0, v1, w0, v3, v4 = x
         a1 = q2 + q3
@@ -149,12 +156,22 @@ class HullAddedMassFastPath:
         b1 = s0 * fb0 + c0 * fb1
         b2 = (a22 - a11) * u * vv
 
+        return (A00, A01, A11, B0, B1, (D00, D01, D02, D11, D12, D22),
+                (f0, f1, f2, f3, f4), (C0, C1, C2, C3, C4), (b0, b1, b2))
+
+    def __call__(self, x, vc, tau):
+        """Generalized hydrodynamic force (list of 5) for state x, current vc, applied tau."""
+        A00, A01, A11, B0, B1, D, f, Cv, b = self.terms(x, vc)
+        D00, D01, D02, D11, D12, D22 = D
+        f0, f1, f2, f3, f4 = f
+        b0, b1, b2 = b
+        a66 = self.a[2]
         # ---- solve (M + K) v' = tau + f - C v - b by the Schur complement of A
-        r0 = tau[0] + f0 - C0 - b0
-        r1 = tau[1] + f1 - C1 - b1
-        r2 = tau[2] + f2 - C2 - b2
-        r3 = tau[3] + f3 - C3
-        r4 = tau[4] + f4 - C4
+        r0 = tau[0] + f0 - Cv[0] - b0
+        r1 = tau[1] + f1 - Cv[1] - b1
+        r2 = tau[2] + f2 - Cv[2] - b2
+        r3 = tau[3] + f3 - Cv[3]
+        r4 = tau[4] + f4 - Cv[4]
         det = A00 * A11 - A01 * A01
         i00, i01, i11 = A11 / det, -A01 / det, A00 / det
         # A^-1 B (2 x 3) and A^-1 r_a
@@ -195,6 +212,21 @@ class HullAddedMassFastPath:
             f3,
             f4,
         ]
+
+
+def mass_matrix_and_velocity_terms(path: HullAddedMassFastPath, x, vc=(0.0, 0.0)):
+    """(M + K (5 x 5), Cv + b - f (5,)): the full model M v' + h = tau for a fast path."""
+    A00, A01, A11, B0, B1, D, f, Cv, b = path.terms(x, vc)
+    M = np.empty((5, 5))
+    M[0, 0], M[0, 1], M[1, 0], M[1, 1] = A00, A01, A01, A11
+    M[0, 2:] = B0
+    M[1, 2:] = B1
+    M[2:, 0] = B0
+    M[2:, 1] = B1
+    D00, D01, D02, D11, D12, D22 = D
+    M[2:, 2:] = ((D00, D01, D02), (D01, D11, D12), (D02, D12, D22))
+    h = np.array([Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]])
+    return M, h
 
 
 class Hydrodynamics(LeafSystem):

@@ -16,6 +16,8 @@ import typing
 
 from pydrake.systems.analysis import SimulatorConfig
 
+from auvms_drake.trajectory import TrajectoryConfig
+
 
 def _f(*values):
     """A list default (dataclasses need a factory for mutable defaults)."""
@@ -213,6 +215,91 @@ class InitialCondition:
     v: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+# ---------------------------------------------------------------- controllers
+@dc.dataclass
+class FuzzyPIDConfig:
+    """PID-like fuzzy controller per task axis [x, y] (section 3.1; OPEN scaling factors).
+
+    u_f = FLC(Ke e, Kd e'),  S_PID = K1 u_f + K2 integral(u_f) dt.
+    Defaults match eq. (34)'s S = e' + 2 Lambda e + Lambda^2 integral(e) where the fuzzy
+    surface is linear on average (u_f = E + dE at the set peaks): K1 Kd = 1,
+    K1 Ke + K2 Kd = 2 Lambda, K2 Ke = Lambda^2, with Ke = 10 /m so that the inputs saturate
+    at 10 cm of error (and 0.3 m/s of error rate). integral_limit (anti-windup) bounds
+    |integral(u_f)| in s.
+    """
+
+    Ke: typing.List[float] = _f(10.0, 10.0)
+    Kd: typing.List[float] = _f(10.0 / 3.0, 10.0 / 3.0)
+    K1: typing.List[float] = _f(0.3, 0.3)
+    K2: typing.List[float] = _f(0.9, 0.9)
+    integral_limit: float = 20.0
+
+
+@dc.dataclass
+class PIDGains:
+    """chi = KP e + KI integral(e) + KD e' per axis (eq. 44); integral_limit in m s."""
+
+    KP: typing.List[float] = _f(3.4, 3.4)
+    KI: typing.List[float] = _f(4.0, 4.0)
+    KD: typing.List[float] = _f(1.0, 1.0)
+    integral_limit: float = 1.0
+
+
+def _lpid_gains():
+    # OPEN: the paper's K'P = 3.4, K'I = 4, K'D = 1 read in SI (N/m, N/(m s), N s/m) leave
+    # errors over 1 m even in ideal conditions (measured; docs/control.md), so they were
+    # not SI values. Retuned to the paper's own criterion: max error < 1 cm after 5 s in
+    # ideal conditions (measured 7.7 mm with these).
+    return PIDGains(KP=[2000.0, 2000.0], KI=[3000.0, 3000.0], KD=[200.0, 200.0], integral_limit=1.0)
+
+
+@dc.dataclass
+class DisturbanceEstimatorConfig:
+    """tau^_dis = Upsilon + Gamma mu' with eq. (22)'s update (section 3.2).
+
+    s_coupling multiplies the eq.'s "- M^_mu^-1 S_PID" term (dimensionally loose: read as
+    written in SI, 1; 0 gives the plain disturbance observer, see docs/control.md).
+    The initial estimate is uniform in +/- initial_range N per axis, drawn from the seed.
+    """
+
+    enabled: bool = True
+    s_coupling: float = 1.0
+    initial_range: float = 1.0
+
+
+@dc.dataclass
+class NullSpaceConfig:
+    """Posture task in the null space of the end-effector task (OPEN, docs/control.md).
+
+    Gains on [psi, th1, th2] as accelerations (1/s^2, 1/s): a ~1 rad/s posture loop,
+    slower than the task so it never fights it. Nominal posture = the initial one.
+    """
+
+    kp: typing.List[float] = _f(1.0, 1.0, 1.0)
+    kd: typing.List[float] = _f(2.0, 2.0, 2.0)
+
+
+@dc.dataclass
+class ControllerConfig:
+    """Task-space controllers (sections 3-4): shared gains, model error, and blocks."""
+
+    # Gains of section 4.3 (per axis): Kc, Lambda, Gamma.
+    Kc: typing.List[float] = _f(5.0, 5.0)
+    Lambda: typing.List[float] = _f(3.0, 3.0)
+    Gamma: typing.List[float] = _f(2.0, 2.0)
+    # The controller's model holds `uncertainty` x the true dynamic parameters (0.8:
+    # 20 % parametric uncertainty); `uncertainty_factors` overrides single parameters
+    # (names in auvms_drake.task_space.UNCERTAIN_PARAMETERS).
+    uncertainty: float = 0.8
+    uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
+    fuzzy: FuzzyPIDConfig = dc.field(default_factory=FuzzyPIDConfig)
+    lpid: PIDGains = dc.field(default_factory=_lpid_gains)
+    nlpid: PIDGains = dc.field(default_factory=PIDGains)
+    estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
+    null_space: NullSpaceConfig = dc.field(default_factory=NullSpaceConfig)
+    trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
+
+
 def _default_simulator_config():
     # OPEN: third-order Runge-Kutta at a fixed 10 ms step, the control and log period
     # (the controller forces a step boundary there anyway). Measured by
@@ -248,4 +335,5 @@ class Scenario:
     sensors: SensorConfig = dc.field(default_factory=SensorConfig)
     disturbance: DisturbanceConfig = dc.field(default_factory=DisturbanceConfig)
     open_loop: OpenLoopCommand = dc.field(default_factory=OpenLoopCommand)
+    controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
     simulator: SimulatorConfig = dc.field(default_factory=_default_simulator_config)

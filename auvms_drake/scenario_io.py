@@ -264,8 +264,10 @@ def validate(scenario: Scenario) -> None:
                     raise ScenarioError(
                         f"scenario key 'sensors.{key}[{i}]' = {tc}: must be > 0 while sensors.dynamics_enabled is true"
                     )
-    if scenario.disturbance.frame not in ("world", "body"):
-        raise ScenarioError(f"scenario key 'disturbance.frame' = '{scenario.disturbance.frame}': use 'world' or 'body'")
+    if scenario.disturbance.frame not in ("world", "body", "end_effector"):
+        raise ScenarioError(
+            f"scenario key 'disturbance.frame' = '{scenario.disturbance.frame}': use 'world', 'body' or 'end_effector'"
+        )
     if scenario.simulator.integration_scheme not in _SCHEMES:
         raise ScenarioError(
             f"scenario key 'simulator.integration_scheme' = '{scenario.simulator.integration_scheme}': "

@@ -14,8 +14,10 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
 from auvms_drake import kinematics
+from auvms_drake.controllers import make_controller
 from auvms_drake.diagram import add_auvms, add_loggers, add_open_loop_commands
 from auvms_drake.plant import initial_configuration
 from auvms_drake.scenario import Scenario
@@ -35,17 +37,22 @@ class BuiltSimulation:
     handles: object
     loggers: object
     visualizer: object | None
+    control: object | None = None
 
 
 def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None) -> BuiltSimulation:
     """The full diagram for a scenario, wrapped in an initialized-ready Simulator."""
     builder = DiagramBuilder()
     handles = add_auvms(builder, scenario)
+    control = None
     if controller == "none":
         add_open_loop_commands(builder, handles, scenario)
     else:
-        raise ValueError(f"controller '{controller}' is not available (use 'none')")
+        control = add_controller(builder, handles, scenario, controller)
     loggers = add_loggers(builder, handles, scenario.log_period)
+    if control is not None:
+        loggers.diagnostics = LogVectorOutput(control.diagnostics_port, builder, scenario.log_period)
+        loggers.diagnostics.set_name("log_controller_diagnostics")
     visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
@@ -59,7 +66,32 @@ def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None)
     ApplySimulatorConfig(scenario.simulator, simulator)
     _set_initial_conditions(diagram, simulator.get_mutable_context(), handles, scenario)
     _install_divergence_monitor(simulator, handles.plant)
-    return BuiltSimulation(diagram, simulator, handles, loggers, visualizer)
+    return BuiltSimulation(diagram, simulator, handles, loggers, visualizer, control)
+
+
+def add_controller(builder, handles, scenario: Scenario, law: str):
+    """Wires the controller sub-diagram between the sensors and the actuators.
+
+    The thrust allocator already samples the body wrench; a C++ ZeroOrderHold holds the
+    joint torques and another the diagnostics, so nothing evaluates the Python controller
+    between samples.
+    """
+    control = make_controller(scenario, law, handles.params)
+    ctrl = builder.AddSystem(control.diagram)
+    sensors = handles.sensors
+    builder.Connect(sensors.GetOutputPort("q_measured"), ctrl.GetInputPort("q_measured"))
+    builder.Connect(sensors.GetOutputPort("v_measured"), ctrl.GetInputPort("v_measured"))
+    builder.Connect(ctrl.GetOutputPort("body_wrench_B"), handles.body_wrench_input)
+    hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 2))
+    hold.set_name("joint_torque_hold")
+    builder.Connect(ctrl.GetOutputPort("joint_torques"), hold.get_input_port())
+    builder.Connect(hold.get_output_port(), handles.joint_torque_input)
+    diag_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 6))
+    diag_hold.set_name("diagnostics_hold")
+    builder.Connect(ctrl.GetOutputPort("diagnostics"), diag_hold.get_input_port())
+    control.diagnostics_port = diag_hold.get_output_port()
+    handles.python_systems.extend(control.python_systems)
+    return control
 
 
 def _set_initial_conditions(diagram, context, handles, scenario: Scenario):
@@ -125,8 +157,33 @@ def timeseries(sim: BuiltSimulation) -> dict[str, np.ndarray]:
         "current": data(sim.loggers.current),
         "saturation_scale": data(sim.loggers.saturation_scale)[:, 0],
     }
+    if sim.control is not None:
+        diag = data(sim.loggers.diagnostics)
+        series["tau_ct"], series["feedback"], series["tau_dis_hat"] = diag[:, :2], diag[:, 2:4], diag[:, 4:]
+        series["ee_desired"] = sim.control.trajectory.sample(t)[0]
     n = min(len(v) for v in series.values())  # sinks of one period share sample times
     return {k: v[:n] for k, v in series.items()}
+
+
+def tracking_metrics(series, after: float = 0.0) -> dict:
+    """Per axis: max |e|, RMS of e over the samples, and L2 = sqrt(integral e^2 dt).
+
+    e = mu_d - mu sampled every log period from t >= after (docs/control.md: this reading
+    of the paper's ME, RMS, L2 makes L2 / RMS = sqrt(duration), ~13.4 for 180 s, close to
+    the paper's ratio of ~14).
+    """
+    keep = series["t"] >= after
+    t = series["t"][keep]
+    err = series["ee_desired"][keep] - series["ee"][keep]
+    out = {}
+    for k, axis in enumerate("xy"):
+        e = err[:, k]
+        out[axis] = {
+            "max_error": float(np.max(np.abs(e))),
+            "rms": float(np.sqrt(np.mean(e * e))),
+            "l2": float(np.sqrt(np.trapezoid(e * e, t))),
+        }
+    return out
 
 
 def open_loop_metrics(series, wall_time: float, duration: float) -> dict:

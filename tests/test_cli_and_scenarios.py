@@ -69,7 +69,7 @@ def test_bad_override_is_named():
 def test_diverging_run_names_the_time_and_writes_nothing(tmp_path):
     out = tmp_path / "out"
     result = _auvms(
-        "run", "--out", str(out), "--no-recording", "--duration", "5",
+        "run", "--controller", "none", "--out", str(out), "--no-recording", "--duration", "5",
         "--set", "joint_motors.max_torque=[1e9, 1e9]", "--set", "open_loop.joint_torques=[1e8, 0]",
     )
     assert result.returncode == 1
@@ -79,7 +79,7 @@ def test_diverging_run_names_the_time_and_writes_nothing(tmp_path):
 
 def test_run_writes_every_output(tmp_path):
     out = tmp_path / "run"
-    assert main(["run", "--out", str(out), "--duration", "1.0", "--seed", "3"]) == 0
+    assert main(["run", "--controller", "none", "--out", str(out), "--duration", "1.0", "--seed", "3"]) == 0
     data = np.load(out / "timeseries.npz")
     n = len(data["t"])
     assert n == 101

@@ -1,0 +1,53 @@
+"""Block `TaskSpaceControlLaw`: the feed-forward / model-based term and the three laws.
+
+    mu_r'' = mu_d'' + 2 Lambda e' + Lambda^2 e                                   (30)
+    proposed: tau_ct = M^_mu (mu_r'' + Kc S_PID) - tau^_dis + eta                (29)
+    nl-pid:   tau_ct = M^_mu (mu_r'' + Kc chi)   - tau^_dis + eta                (45)
+    l-pid:    tau_ct = chi - tau^_dis                                            (44)
+
+with M^_mu = task_inertia and eta = task_bias (the nominal C, D, G, F terms in task space).
+
+    input  mu_desired (6), mu (2), mu_dot (2)
+    input  feedback (2)        S_PID (proposed) or chi (PID baselines)
+    input  tau_dis_hat (2)     estimated lumped disturbance, N
+    input  task_inertia (4), task_bias (2)
+    output tau_ct (2)          task-space force on the end effector, N, W
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+LAWS = ("proposed", "nl-pid", "l-pid")
+
+
+class TaskSpaceControlLaw(LeafSystem):
+    def __init__(self, law: str, Kc, Lambda):
+        super().__init__()
+        if law not in LAWS:
+            raise ValueError(f"unknown control law '{law}'; use one of {', '.join(LAWS)}")
+        self.law = law
+        self._Kc = np.asarray(Kc, dtype=float)
+        self._L = np.asarray(Lambda, dtype=float)
+        self._desired = self.DeclareVectorInputPort("mu_desired", 6)
+        self._mu = self.DeclareVectorInputPort("mu", 2)
+        self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
+        self._feedback = self.DeclareVectorInputPort("feedback", 2)
+        self._tau_dis = self.DeclareVectorInputPort("tau_dis_hat", 2)
+        self._inertia = self.DeclareVectorInputPort("task_inertia", 4)
+        self._bias = self.DeclareVectorInputPort("task_bias", 2)
+        self.DeclareVectorOutputPort("tau_ct", 2, self._calc)
+
+    def _calc(self, context, output):
+        feedback = self._feedback.Eval(context)
+        tau_dis = self._tau_dis.Eval(context)
+        if self.law == "l-pid":
+            output.SetFromVector(feedback - tau_dis)
+            return
+        d = self._desired.Eval(context)
+        e = d[:2] - self._mu.Eval(context)
+        de = d[2:4] - self._mu_dot.Eval(context)
+        mu_r_ddot = d[4:] + 2 * self._L * de + self._L**2 * e
+        Lam = self._inertia.Eval(context).reshape(2, 2)
+        output.SetFromVector(Lam @ (mu_r_ddot + self._Kc * feedback) - tau_dis + self._bias.Eval(context))

@@ -1,0 +1,131 @@
+"""The controller half of the paper's block diagram (Fig. 6), as one sub-diagram.
+
+    sensors --> nominal task model --> mu, mu', Lambda, eta, J, N' tau_0
+    desired trajectory --> fuzzy PID (proposed) | PID feedback (nl-pid, l-pid) --> S
+    S, tau^_dis, model --> task-space control law --> tau_ct --> disturbance estimator
+    tau_ct --> redundancy resolution --> body wrench (thrust allocator), joint torques
+
+Every block is sampled: the Python blocks compute on demand from held states, and the
+controller's outputs are held by the thrust allocator (a discrete system) and a C++
+ZeroOrderHold on the joint torques, so the continuous integrator never calls Python
+controller code between samples.
+
+Diagram `controller` (named after the law):
+    input  q_measured (5), v_measured (5)
+    output body_wrench_B (3), joint_torques (2)
+    output diagnostics (6)   [tau_ct (2), S (2), tau^_dis (2)], for logging
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Multiplexer
+
+from auvms_drake.control_law import TaskSpaceControlLaw
+from auvms_drake.disturbance_estimator import DisturbanceEstimator
+from auvms_drake.fuzzy_pid import FuzzyPID
+from auvms_drake.pid import PIDFeedback
+from auvms_drake.redundancy import RedundancyResolution
+from auvms_drake.scenario import Scenario
+from auvms_drake.task_model import NominalTaskModel
+from auvms_drake.task_space import NominalModel
+from auvms_drake.trajectory import Trajectory
+from auvms_drake.trajectory_source import DesiredTrajectory
+
+CONTROLLERS = ("proposed", "nl-pid", "l-pid")
+
+
+@dataclasses.dataclass
+class ControllerHandles:
+    diagram: object
+    model: NominalModel
+    trajectory: Trajectory
+    python_systems: list
+
+
+def initial_estimate(scenario: Scenario) -> np.ndarray:
+    """The estimator's random initial value (PAPER.md section 5), drawn from the seed."""
+    r = scenario.controller.estimator.initial_range
+    return np.random.default_rng([scenario.seed, 22]).uniform(-r, r, 2)
+
+
+def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
+    """The controller sub-diagram for law 'proposed', 'nl-pid' or 'l-pid'."""
+    if law not in CONTROLLERS:
+        raise ValueError(f"unknown controller '{law}'; use one of {', '.join(CONTROLLERS)} or none")
+    c = scenario.controller
+    h = scenario.control_period
+    model = NominalModel.from_plant(
+        params, scenario.drag, scenario.added_mass, scenario.joint_friction, c.uncertainty, c.uncertainty_factors
+    )
+    trajectory = Trajectory(c.trajectory)
+    init = scenario.initial
+    b = DiagramBuilder()
+    reference = b.AddSystem(DesiredTrajectory(trajectory))
+    reference.set_name("desired_trajectory")
+    task = b.AddSystem(NominalTaskModel(model, [init.psi, init.th1, init.th2], c.null_space.kp, c.null_space.kd))
+    task.set_name("nominal_task_model")
+    if law == "proposed":
+        feedback = b.AddSystem(FuzzyPID(c.fuzzy, h))
+        feedback.set_name("fuzzy_pid")
+    else:
+        feedback = b.AddSystem(PIDFeedback(c.nlpid if law == "nl-pid" else c.lpid, h))
+        feedback.set_name("pid_feedback")
+    control_law = b.AddSystem(TaskSpaceControlLaw(law, c.Kc, c.Lambda))
+    control_law.set_name(f"control_law_{law.replace('-', '_')}")
+    redundancy = b.AddSystem(RedundancyResolution())
+    redundancy.set_name("redundancy_resolution")
+
+    def connect(src, src_port, dst, dst_port):
+        b.Connect(src.GetOutputPort(src_port), dst.GetInputPort(dst_port))
+
+    for dst in (feedback, control_law):
+        connect(reference, "mu_desired", dst, "mu_desired")
+        connect(task, "mu", dst, "mu")
+        connect(task, "mu_dot", dst, "mu_dot")
+    feedback_port = feedback.get_output_port(0)
+    b.Connect(feedback_port, control_law.GetInputPort("feedback"))
+    connect(task, "task_inertia", control_law, "task_inertia")
+    connect(task, "task_bias", control_law, "task_bias")
+
+    estimator = None
+    if c.estimator.enabled:
+        estimator = b.AddSystem(DisturbanceEstimator(c.estimator, c.Gamma, h, initial_estimate(scenario)))
+        estimator.set_name("disturbance_estimator")
+        connect(control_law, "tau_ct", estimator, "tau_ct")
+        connect(task, "mu_dot", estimator, "mu_dot")
+        b.Connect(feedback_port, estimator.GetInputPort("feedback"))
+        connect(task, "task_inertia", estimator, "task_inertia")
+        connect(task, "task_bias", estimator, "task_bias")
+        tau_dis = estimator.GetOutputPort("tau_dis_hat")
+    else:
+        from pydrake.systems.primitives import ConstantVectorSource
+
+        zero = b.AddSystem(ConstantVectorSource(np.zeros(2)))
+        zero.set_name("no_disturbance_estimate")
+        tau_dis = zero.get_output_port()
+    b.Connect(tau_dis, control_law.GetInputPort("tau_dis_hat"))
+
+    connect(control_law, "tau_ct", redundancy, "tau_ct")
+    connect(task, "jacobian", redundancy, "jacobian")
+    connect(task, "null_space_force", redundancy, "null_space_force")
+
+    diagnostics = b.AddSystem(Multiplexer([2, 2, 2]))
+    diagnostics.set_name("diagnostics")
+    b.Connect(control_law.GetOutputPort("tau_ct"), diagnostics.get_input_port(0))
+    b.Connect(feedback_port, diagnostics.get_input_port(1))
+    b.Connect(tau_dis, diagnostics.get_input_port(2))
+
+    q_in = b.ExportInput(task.GetInputPort("q_measured"), "q_measured")
+    b.ConnectInput(q_in, redundancy.GetInputPort("q_measured"))
+    b.ExportInput(task.GetInputPort("v_measured"), "v_measured")
+    b.ExportOutput(redundancy.GetOutputPort("body_wrench_B"), "body_wrench_B")
+    b.ExportOutput(redundancy.GetOutputPort("joint_torques"), "joint_torques")
+    b.ExportOutput(diagnostics.get_output_port(), "diagnostics")
+    diagram = b.Build()
+    diagram.set_name(f"controller_{law.replace('-', '_')}")
+    python = [s for s in (reference, task, feedback, control_law, estimator, redundancy) if s is not None]
+    return ControllerHandles(diagram, model, trajectory, python)

@@ -1,0 +1,58 @@
+"""Block `DisturbanceEstimator`: the lumped-disturbance estimator of section 3.2.
+
+    tau^_dis = Upsilon + Gamma mu'                                            (21)
+    Upsilon' = -Gamma Lambda^-1 [tau_ct + Upsilon + Gamma mu' - eta]
+               - kappa Lambda^-1 S                                            (22)
+
+Lambda, eta are the nominal task inertia and bias (task_model.py), S the feedback signal
+(S_PID, or chi for the PID baselines). With the nominal task dynamics
+Lambda mu'' + eta = tau_ct + tau_dis, this gives tau~' = -Gamma Lambda^-1 tau~ (+ the kappa
+term, and tau_dis'): the estimate converges to a constant disturbance at the rate Gamma
+Lambda^-1 (eq. 28). kappa (s_coupling) weights the eq.'s dimensionally loose last term;
+see docs/control.md. Forward Euler every h.
+
+    input  tau_ct (2)          the control law's task force (update only: no feedthrough)
+    input  mu_dot (2)          task velocity, m/s
+    input  feedback (2)        S
+    input  task_inertia (4), task_bias (2)
+    output tau_dis_hat (2)     N (from the held Upsilon and the current mu')
+    state  upsilon (2)         N
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from auvms_drake.scenario import DisturbanceEstimatorConfig
+
+
+class DisturbanceEstimator(LeafSystem):
+    def __init__(self, cfg: DisturbanceEstimatorConfig, Gamma, period: float, initial_estimate):
+        super().__init__()
+        self._gamma = np.asarray(Gamma, dtype=float)
+        self._kappa = cfg.s_coupling
+        self._h = period
+        self._tau_ct = self.DeclareVectorInputPort("tau_ct", 2)
+        self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
+        self._feedback = self.DeclareVectorInputPort("feedback", 2)
+        self._inertia = self.DeclareVectorInputPort("task_inertia", 4)
+        self._bias = self.DeclareVectorInputPort("task_bias", 2)
+        # Zero initial velocity (PAPER.md section 5): Upsilon(0) = tau^_dis(0).
+        self._upsilon = self.DeclareDiscreteState(np.asarray(initial_estimate, dtype=float))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort(
+            "tau_dis_hat", 2, self._calc, prerequisites_of_calc={self.xd_ticket(), self._mu_dot.ticket()}
+        )
+
+    def _calc(self, context, output):
+        upsilon = context.get_discrete_state(self._upsilon).get_value()
+        output.SetFromVector(upsilon + self._gamma * self._mu_dot.Eval(context))
+
+    def _update(self, context, discrete_state):
+        upsilon = context.get_discrete_state(self._upsilon).get_value()
+        mu_dot = self._mu_dot.Eval(context)
+        Lam = self._inertia.Eval(context).reshape(2, 2)
+        residual = self._tau_ct.Eval(context) + upsilon + self._gamma * mu_dot - self._bias.Eval(context)
+        rhs = self._gamma * residual + self._kappa * self._feedback.Eval(context)
+        discrete_state.get_mutable_vector(self._upsilon).SetFromVector(upsilon - self._h * np.linalg.solve(Lam, rhs))

@@ -1,0 +1,47 @@
+"""Block `PIDFeedback`: chi_PID of eq. (44), the feedback of the two PID baselines.
+
+    chi = KP e + KI z + KD e',   z[k+1] = clip(z[k] + h e, -z_max, z_max)
+
+    input  mu_desired (6), mu (2), mu_dot (2)
+    output chi (2)
+    state  integral (2)     z, the integrated position error, m s
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem
+
+from auvms_drake.scenario import PIDGains
+
+
+class PIDFeedback(LeafSystem):
+    def __init__(self, gains: PIDGains, period: float):
+        super().__init__()
+        self._g = gains
+        self._h = period
+        self._desired = self.DeclareVectorInputPort("mu_desired", 6)
+        self._mu = self.DeclareVectorInputPort("mu", 2)
+        self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
+        self._integral = self.DeclareDiscreteState(2)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareVectorOutputPort("chi", 2, self._calc)
+
+    def _errors(self, context):
+        d = self._desired.Eval(context)
+        mu = self._mu.Eval(context)
+        mu_dot = self._mu_dot.Eval(context)
+        return [d[i] - mu[i] for i in range(2)], [d[2 + i] - mu_dot[i] for i in range(2)]
+
+    def _calc(self, context, output):
+        e, de = self._errors(context)
+        z = context.get_discrete_state(self._integral).get_value()
+        g = self._g
+        output.SetFromVector([g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)])
+
+    def _update(self, context, discrete_state):
+        e, _ = self._errors(context)
+        z = context.get_discrete_state(self._integral).get_value()
+        limit = self._g.integral_limit
+        discrete_state.get_mutable_vector(self._integral).SetFromVector(
+            [min(max(z[i] + self._h * e[i], -limit), limit) for i in range(2)]
+        )

@@ -1,0 +1,36 @@
+"""Block `RedundancyResolution`: task force -> generalized force -> thrusters and joints.
+
+    tau = J' tau_ct + N' tau_0                 (task_space.py, docs/control.md)
+    [X, Y, N]_B = [R(psi)' tau_xy; tau_psi],  joint torques = [tau_th1, tau_th2]
+
+    input  tau_ct (2)             N, W
+    input  jacobian (10)          J row-major
+    input  null_space_force (5)   N' tau_0
+    input  q_measured (5)         (the heading rotates W into B)
+    output body_wrench_B (3)      N, N, N m: to the thrust allocator
+    output joint_torques (2)      N m: to the joint motors
+"""
+
+from __future__ import annotations
+
+from pydrake.systems.framework import LeafSystem
+
+from auvms_drake.task_space import body_wrench_and_joint_torques
+
+
+class RedundancyResolution(LeafSystem):
+    def __init__(self):
+        super().__init__()
+        self._tau_ct = self.DeclareVectorInputPort("tau_ct", 2)
+        self._J = self.DeclareVectorInputPort("jacobian", 10)
+        self._null = self.DeclareVectorInputPort("null_space_force", 5)
+        self._q = self.DeclareVectorInputPort("q_measured", 5)
+        self.DeclareVectorOutputPort("body_wrench_B", 3, lambda c, o: o.SetFromVector(self._split(c)[0]))
+        self.DeclareVectorOutputPort("joint_torques", 2, lambda c, o: o.SetFromVector(self._split(c)[1]))
+
+    def _split(self, context):
+        J = self._J.Eval(context).reshape(2, 5)
+        tau = J.T @ self._tau_ct.Eval(context) + self._null.Eval(context)
+        return body_wrench_and_joint_torques(tau, self._q.Eval(context)[2])
+
+

@@ -1,0 +1,94 @@
+"""One run from scenario to output folder, and the paper's Table 2 from three runs."""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+
+from auvms_drake.outputs import atomic_directory, write_json, write_timeseries
+from auvms_drake.scenario import Scenario
+from auvms_drake.scenario_io import dump_scenario
+from auvms_drake.simulate import advance, build_simulation, open_loop_metrics, timeseries, tracking_metrics
+
+# Table 2 of the paper (m), keyed like `--controller`.
+PAPER_TABLE2 = {
+    "l-pid": {"x": {"max_error": 0.0117, "rms": 0.0037, "l2": 0.0520}, "y": {"max_error": 0.0065, "rms": 0.0021, "l2": 0.0295}},
+    "nl-pid": {"x": {"max_error": 0.0041, "rms": 0.0010, "l2": 0.0149}, "y": {"max_error": 0.0027, "rms": 5.9587e-4, "l2": 0.0084}},
+    "proposed": {"x": {"max_error": 0.0038, "rms": 5.3609e-4, "l2": 0.0076}, "y": {"max_error": 0.0024, "rms": 3.6017e-4, "l2": 0.0051}},
+}
+
+
+def simulate_run(scenario: Scenario, controller: str, meshcat=None, record=False):
+    """(simulation, series, metrics) for one scenario and controller."""
+    sim = build_simulation(scenario, controller=controller, meshcat=meshcat)
+    if record and sim.visualizer is not None:
+        sim.visualizer.StartRecording(set_transforms_while_recording=False)
+    wall = advance(sim, scenario.duration)
+    series = timeseries(sim)
+    metrics = open_loop_metrics(series, wall, scenario.duration)
+    metrics["controller"] = controller
+    if controller != "none":
+        metrics["tracking"] = tracking_metrics(series)
+        if series["t"][-1] >= 5.0:
+            metrics["tracking_after_5s"] = tracking_metrics(series, after=5.0)
+    return sim, series, metrics
+
+
+def write_run(directory, scenario, controller, sim, series, metrics, meshcat=None, record=False):
+    """Writes every output of one run into `directory` (an existing, empty folder)."""
+    from auvms_drake.cli import render_diagram
+    from auvms_drake.figures import run_figures
+    from auvms_drake.visualization import recording_html
+
+    directory = pathlib.Path(directory)
+    write_timeseries(directory, series)
+    write_json(directory / "metrics.json", metrics)
+    (directory / "scenario.yaml").write_text(dump_scenario(scenario))
+    if record and sim.visualizer is not None:
+        html = recording_html(meshcat, sim.visualizer, series["ee"], series.get("ee_desired"))
+        (directory / "recording.html").write_text(html)
+    render_diagram(sim.diagram, directory)
+    if controller != "none":
+        run_figures(series, directory, controller)
+
+
+def table2(scenario: Scenario, out, controllers=("l-pid", "nl-pid", "proposed")) -> dict:
+    """Runs each controller on the scenario; writes table2.{md,csv,json} and overlays."""
+    from auvms_drake.figures import overlay_figures
+
+    results, runs = {}, {}
+    for name in controllers:
+        _, series, metrics = simulate_run(scenario, name)
+        results[name] = metrics["tracking"]
+        runs[name] = series
+    with atomic_directory(out) as tmp:
+        write_json(tmp / "table2.json", {"ours": results, "paper": {k: PAPER_TABLE2[k] for k in controllers}})
+        with open(tmp / "table2.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "axis", "metric", "ours", "paper"])
+            for name in controllers:
+                for axis in "xy":
+                    for metric in ("max_error", "rms", "l2"):
+                        w.writerow([name, axis, metric, f"{results[name][axis][metric]:.6g}", PAPER_TABLE2[name][axis][metric]])
+        lines = [
+            f"# Table 2 — task-space error (m), scenario '{scenario.name}', seed {scenario.seed}",
+            "",
+            "ME = max |e|, RMS over the 100 Hz samples, L2 = sqrt(integral e^2 dt), over the whole run.",
+            "",
+            "| controller | x ME | x RMS | x L2 | y ME | y RMS | y L2 |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for name in controllers:
+            for label, source in (("ours", results[name]), ("paper", PAPER_TABLE2[name])):
+                cells = [f"{source[a][m]:.4g}" for a in "xy" for m in ("max_error", "rms", "l2")]
+                lines.append(f"| {name} ({label}) | " + " | ".join(cells) + " |")
+        (tmp / "table2.md").write_text("\n".join(lines) + "\n")
+        overlay_figures(runs, tmp)
+        for name, series in runs.items():
+            write_timeseries_dir = tmp / name
+            write_timeseries_dir.mkdir()
+            write_timeseries(write_timeseries_dir, series)
+    return results
+
+
+__all__ = ["simulate_run", "write_run", "table2", "PAPER_TABLE2"]

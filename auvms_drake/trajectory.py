@@ -1,0 +1,217 @@
+"""Desired end-effector trajectories mu_d(t) in W, with consistent velocity and acceleration.
+
+Pure numpy. A trajectory is a start point and a list of segments, each lasting `duration`
+seconds and starting where the previous one ended:
+
+- Hold: stay put.
+- SmoothStep: go to `to` along a straight line with the cubic smooth step
+  s(tau) = 3 tau^2 - 2 tau^3 (zero velocity at both ends).
+- Arc: turn about `center` by `sweep_deg` (positive counter-clockwise); the angle moves at a
+  constant rate ("constant", as the paper's arcs at 3 deg/s) or with the smooth step.
+- Waypoints: pass through `points` at `times` (seconds from the segment start, first 0)
+  with a clamped cubic spline: C2 inside, zero velocity at both ends.
+
+The paper's trajectory (eqs. 42-43, PAPER.md section 5) is exactly: from (2.5, 0.5) a smooth
+step to (2.5, 2.5) in 30 s; a quarter arc about (2.5, 1.7) sweeping +90 deg and one about
+(0.9, 1.7) sweeping -90 deg, each at 3 deg/s; smooth steps to (-1.5, 3.0), (-1.5, -0.5)
+and back to (2.5, 0.5), 30 s each. The printed coefficients are these smooth steps rounded.
+"""
+
+
+import bisect
+import dataclasses as dc
+import math
+import typing
+
+import numpy as np
+
+
+@dc.dataclass
+class Hold:
+    duration: float = 1.0
+
+
+@dc.dataclass
+class SmoothStep:
+    to: typing.List[float] = dc.field(default_factory=lambda: [0.0, 0.0])
+    duration: float = 1.0
+
+
+@dc.dataclass
+class Arc:
+    center: typing.List[float] = dc.field(default_factory=lambda: [0.0, 0.0])
+    sweep_deg: float = 90.0
+    duration: float = 1.0
+    profile: str = "constant"  # or "smooth"
+
+
+@dc.dataclass
+class Waypoints:
+    times: typing.List[float] = dc.field(default_factory=lambda: [0.0, 1.0])
+    points: typing.List[typing.List[float]] = dc.field(default_factory=lambda: [[0.0, 0.0], [0.0, 0.0]])
+
+    @property
+    def duration(self) -> float:
+        return self.times[-1]
+
+
+Segment = typing.Union[Hold, SmoothStep, Arc, Waypoints]
+
+
+@dc.dataclass
+class TrajectoryConfig:
+    """A task-space trajectory: start point and segments (default: the paper's)."""
+
+    start_W: typing.List[float] = dc.field(default_factory=lambda: [2.5, 0.5])
+    segments: typing.List[Segment] = dc.field(default_factory=lambda: paper_segments())
+
+
+def paper_segments():
+    return [
+        SmoothStep([2.5, 2.5], 30.0),
+        Arc([2.5, 1.7], 90.0, 30.0, "constant"),
+        Arc([0.9, 1.7], -90.0, 30.0, "constant"),
+        SmoothStep([-1.5, 3.0], 30.0),
+        SmoothStep([-1.5, -0.5], 30.0),
+        SmoothStep([2.5, 0.5], 30.0),
+    ]
+
+
+def smooth_step(tau: float):
+    """s, s', s'' of 3 tau^2 - 2 tau^3 on [0, 1] (derivatives in tau)."""
+    return 3 * tau * tau - 2 * tau**3, 6 * tau - 6 * tau * tau, 6 - 12 * tau
+
+
+def _clamped_spline(times, values):
+    """Per-interval cubic coefficients (a, b, c, d) of a clamped C2 spline through values."""
+    t = np.asarray(times, dtype=float)
+    y = np.asarray(values, dtype=float)
+    n = len(t) - 1
+    h = np.diff(t)
+    # Unknowns: slopes m_0..m_n with m_0 = m_n = 0; C2 continuity at interior knots.
+    A = np.zeros((n + 1, n + 1))
+    r = np.zeros(n + 1)
+    A[0, 0] = A[n, n] = 1.0
+    for i in range(1, n):
+        A[i, i - 1] = 1 / h[i - 1]
+        A[i, i] = 2 / h[i - 1] + 2 / h[i]
+        A[i, i + 1] = 1 / h[i]
+        r[i] = 3 * ((y[i] - y[i - 1]) / h[i - 1] ** 2 + (y[i + 1] - y[i]) / h[i] ** 2)
+    m = np.linalg.solve(A, r)
+    coeffs = []
+    for i in range(n):
+        d0 = (y[i + 1] - y[i]) / h[i]
+        c2 = (3 * d0 - 2 * m[i] - m[i + 1]) / h[i]
+        c3 = (m[i] + m[i + 1] - 2 * d0) / h[i] ** 2
+        coeffs.append((y[i], m[i], c2, c3))
+    return coeffs
+
+
+class _Piece:
+    """One segment bound to its start point and start time."""
+
+    def __init__(self, segment, start, t0):
+        self.t0 = t0
+        self.duration = float(segment.duration)
+        self.start = np.asarray(start, dtype=float)
+        self.segment = segment
+        if isinstance(segment, SmoothStep):
+            self.delta = np.asarray(segment.to, dtype=float) - self.start
+            self.end = np.asarray(segment.to, dtype=float)
+        elif isinstance(segment, Arc):
+            self.center = np.asarray(segment.center, dtype=float)
+            offset = self.start - self.center
+            self.radius = float(np.hypot(*offset))
+            self.angle0 = math.atan2(offset[1], offset[0])
+            self.sweep = math.radians(segment.sweep_deg)
+            a = self.angle0 + self.sweep
+            self.end = self.center + self.radius * np.array([math.cos(a), math.sin(a)])
+        elif isinstance(segment, Waypoints):
+            pts = np.asarray(segment.points, dtype=float)
+            self.knots = list(segment.times)
+            self.spline = [_clamped_spline(segment.times, pts[:, k]) for k in range(2)]
+            self.end = pts[-1]
+        else:
+            self.end = self.start
+
+    def evaluate(self, t):
+        """(p, v, a) as 2-vectors at absolute time t within this piece."""
+        s = min(max(t - self.t0, 0.0), self.duration)
+        seg = self.segment
+        zero = np.zeros(2)
+        if isinstance(seg, SmoothStep):
+            T = self.duration
+            f, df, ddf = smooth_step(s / T)
+            return self.start + f * self.delta, (df / T) * self.delta, (ddf / T**2) * self.delta
+        if isinstance(seg, Arc):
+            T = self.duration
+            if seg.profile == "smooth":
+                f, df, ddf = smooth_step(s / T)
+                ang, w, al = self.angle0 + self.sweep * f, self.sweep * df / T, self.sweep * ddf / T**2
+            else:
+                ang, w, al = self.angle0 + self.sweep * s / T, self.sweep / T, 0.0
+            e = np.array([math.cos(ang), math.sin(ang)])
+            de = np.array([-e[1], e[0]])
+            r = self.radius
+            return self.center + r * e, r * w * de, r * al * de - r * w * w * e
+        if isinstance(seg, Waypoints):
+            i = min(max(bisect.bisect_right(self.knots, s) - 1, 0), len(self.knots) - 2)
+            x = s - self.knots[i]
+            p, v, a = np.zeros(2), np.zeros(2), np.zeros(2)
+            for k in range(2):
+                c0, c1, c2, c3 = self.spline[k][i]
+                p[k] = c0 + x * (c1 + x * (c2 + x * c3))
+                v[k] = c1 + x * (2 * c2 + 3 * c3 * x)
+                a[k] = 2 * c2 + 6 * c3 * x
+            return p, v, a
+        return self.start.copy(), zero, zero.copy()
+
+
+class Trajectory:
+    """mu_d(t), mu_d'(t), mu_d''(t) of a TrajectoryConfig; holds the last point after the end."""
+
+    def __init__(self, config: TrajectoryConfig):
+        self.pieces = []
+        point, t = np.asarray(config.start_W, dtype=float), 0.0
+        for segment in config.segments:
+            piece = _Piece(segment, point, t)
+            self.pieces.append(piece)
+            point, t = piece.end, t + piece.duration
+        self.start = np.asarray(config.start_W, dtype=float)
+        self.end_time = t
+        self.starts = [p.t0 for p in self.pieces]
+
+    def __call__(self, t: float):
+        """(position, velocity, acceleration), each a 2-vector, at time t (s)."""
+        if not self.pieces:
+            return self.start.copy(), np.zeros(2), np.zeros(2)
+        if t >= self.end_time:
+            p, _, _ = self.pieces[-1].evaluate(self.end_time)
+            return p, np.zeros(2), np.zeros(2)
+        i = max(bisect.bisect_right(self.starts, t) - 1, 0)
+        return self.pieces[i].evaluate(t)
+
+    def sample(self, times):
+        """Arrays (N x 2) of position, velocity and acceleration at the given times."""
+        out = [self(float(t)) for t in times]
+        return tuple(np.array([o[k] for o in out]) for k in range(3))
+
+
+def paper_formula(t: float):
+    """The paper's eqs. (42)-(43) exactly as printed (rounded coefficients, degrees),
+    with 7.4074e-5 for the last y coefficient (PAPER.md); for comparison only."""
+    d = math.radians
+    if t < 30:
+        return 2.5, 0.5 + 0.0067 * t**2 - 1.4815e-4 * t**3
+    if t < 60:
+        return 2.5 + 0.8 * math.cos(d(90 + 3 * (t - 30))), 2.5 + 0.8 * math.sin(d(90 + 3 * (t - 30))) - 0.8
+    if t < 90:
+        return 1.7 + 0.8 * math.cos(d(-3 * (t - 60))) - 0.8, 1.7 + 0.8 * math.sin(d(-3 * (t - 60)))
+    if t < 120:
+        s = t - 90
+        return 0.9 - 0.0080 * s**2 + 1.778e-4 * s**3, 0.9 + 0.0070 * s**2 - 1.555e-4 * s**3
+    if t < 150:
+        s = t - 120
+        return -1.5, 3.0 - 0.0117 * s**2 + 2.592e-4 * s**3
+    s = t - 150
+    return -1.5 + 0.0133 * s**2 - 2.96e-4 * s**3, -0.5 + 0.0033 * s**2 - 7.4074e-5 * s**3
