@@ -66,7 +66,10 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     b = DiagramBuilder()
     reference = b.AddSystem(DesiredTrajectory(trajectory))
     reference.set_name("desired_trajectory")
-    task = b.AddSystem(NominalTaskModel(model, [init.psi, init.th1, init.th2], c.null_space.kp, c.null_space.kd))
+    ns = c.null_space
+    task = b.AddSystem(
+        NominalTaskModel(model, [init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit, h)
+    )
     task.set_name("nominal_task_model")
     if law == "proposed":
         feedback = b.AddSystem(FuzzyPID(c.fuzzy, h))

@@ -13,7 +13,8 @@
 
 from __future__ import annotations
 
-from pydrake.systems.framework import LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from auvms_drake.task_space import body_wrench_and_joint_torques
 
@@ -25,12 +26,23 @@ class RedundancyResolution(LeafSystem):
         self._J = self.DeclareVectorInputPort("jacobian", 10)
         self._null = self.DeclareVectorInputPort("null_space_force", 5)
         self._q = self.DeclareVectorInputPort("q_measured", 5)
-        self.DeclareVectorOutputPort("body_wrench_B", 3, lambda c, o: o.SetFromVector(self._split(c)[0]))
-        self.DeclareVectorOutputPort("joint_torques", 2, lambda c, o: o.SetFromVector(self._split(c)[1]))
+        # Both outputs come from one split per sample.
+        self._cache = self.DeclareCacheEntry(
+            "split",
+            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._split),
+            prerequisites_of_calc={p.ticket() for p in (self._tau_ct, self._J, self._null, self._q)},
+        )
+        deps = {self._cache.ticket()}
+        self.DeclareVectorOutputPort(
+            "body_wrench_B", 3, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]), prerequisites_of_calc=deps
+        )
+        self.DeclareVectorOutputPort(
+            "joint_torques", 2, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
+        )
 
-    def _split(self, context):
+    def _split(self, context, value):
         J = self._J.Eval(context).reshape(2, 5)
         tau = J.T @ self._tau_ct.Eval(context) + self._null.Eval(context)
-        return body_wrench_and_joint_torques(tau, self._q.Eval(context)[2])
+        value.set_value(body_wrench_and_joint_torques(tau, self._q.Eval(context)[2]))
 
 

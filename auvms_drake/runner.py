@@ -56,13 +56,17 @@ def table2(scenario: Scenario, out, controllers=("l-pid", "nl-pid", "proposed"))
     """Runs each controller on the scenario; writes table2.{md,csv,json} and overlays."""
     from auvms_drake.figures import overlay_figures
 
-    results, runs = {}, {}
+    results, after, runs = {}, {}, {}
     for name in controllers:
         _, series, metrics = simulate_run(scenario, name)
         results[name] = metrics["tracking"]
+        after[name] = metrics.get("tracking_after_5s")
         runs[name] = series
     with atomic_directory(out) as tmp:
-        write_json(tmp / "table2.json", {"ours": results, "paper": {k: PAPER_TABLE2[k] for k in controllers}})
+        write_json(
+            tmp / "table2.json",
+            {"ours": results, "ours_after_5s": after, "paper": {k: PAPER_TABLE2[k] for k in controllers}},
+        )
         with open(tmp / "table2.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["controller", "axis", "metric", "ours", "paper"])
@@ -82,6 +86,12 @@ def table2(scenario: Scenario, out, controllers=("l-pid", "nl-pid", "proposed"))
             for label, source in (("ours", results[name]), ("paper", PAPER_TABLE2[name])):
                 cells = [f"{source[a][m]:.4g}" for a in "xy" for m in ("max_error", "rms", "l2")]
                 lines.append(f"| {name} ({label}) | " + " | ".join(cells) + " |")
+        if all(after.values()):
+            lines += ["", "Ours from t = 5 s on (the start-up transient excluded):", "",
+                      "| controller | x ME | x RMS | x L2 | y ME | y RMS | y L2 |", "|---|---|---|---|---|---|---|"]
+            for name in controllers:
+                cells = [f"{after[name][a][m]:.4g}" for a in "xy" for m in ("max_error", "rms", "l2")]
+                lines.append(f"| {name} | " + " | ".join(cells) + " |")
         (tmp / "table2.md").write_text("\n".join(lines) + "\n")
         overlay_figures(runs, tmp)
         for name, series in runs.items():

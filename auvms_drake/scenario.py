@@ -271,12 +271,16 @@ class DisturbanceEstimatorConfig:
 class NullSpaceConfig:
     """Posture task in the null space of the end-effector task (OPEN, docs/control.md).
 
-    Gains on [psi, th1, th2] as accelerations (1/s^2, 1/s): a ~1 rad/s posture loop,
-    slower than the task so it never fights it. Nominal posture = the initial one.
+    PID on [psi, th1, th2] as accelerations (1/s^2, 1/s, 1/s^3) through the nominal
+    inverse dynamics: a ~2 rad/s loop; the integral rejects the constant null-space loads
+    (current drag and disturbance on the hull) that would otherwise bend the arm.
+    integral_limit bounds each integrated error (rad s). Nominal posture = the initial one.
     """
 
-    kp: typing.List[float] = _f(1.0, 1.0, 1.0)
-    kd: typing.List[float] = _f(2.0, 2.0, 2.0)
+    kp: typing.List[float] = _f(4.0, 4.0, 4.0)
+    kd: typing.List[float] = _f(4.0, 4.0, 4.0)
+    ki: typing.List[float] = _f(2.0, 2.0, 2.0)
+    integral_limit: float = 1.0
 
 
 @dc.dataclass

@@ -200,16 +200,24 @@ _SIZES = {
     "sensors.noise_std_q": 5, "sensors.noise_std_v": 5,
     "disturbance.constant": 5, "disturbance.amplitude": 5,
     "open_loop.body_wrench_B": 3, "open_loop.joint_torques": 2,
+    "controller.Kc": 2, "controller.Lambda": 2, "controller.Gamma": 2,
+    "controller.fuzzy.Ke": 2, "controller.fuzzy.Kd": 2, "controller.fuzzy.K1": 2, "controller.fuzzy.K2": 2,
+    "controller.lpid.KP": 2, "controller.lpid.KI": 2, "controller.lpid.KD": 2,
+    "controller.nlpid.KP": 2, "controller.nlpid.KI": 2, "controller.nlpid.KD": 2,
+    "controller.null_space.kp": 3, "controller.null_space.kd": 3, "controller.null_space.ki": 3,
+    "controller.trajectory.start_W": 2,
 }
 _NONNEGATIVE = (
     "drag.", "added_mass.", "joint_friction.", "sensors.time_constant", "sensors.noise_std",
     "thrusters.time_constant", "joint_motors.time_constant", "current.stddev",
-    "current.max_deviation", "disturbance.frequency_hz", "seed",
+    "current.max_deviation", "disturbance.frequency_hz", "seed", "controller.Kc", "controller.Lambda",
+    "controller.Gamma", "controller.fuzzy", "controller.lpid", "controller.nlpid", "controller.null_space",
+    "controller.estimator.initial_range", "controller.estimator.s_coupling",
 )
 _POSITIVE = (
     "duration", "control_period", "log_period", "current.time_constant", "current.sample_period",
     "thrusters.max_thrust", "joint_motors.max_torque", "joint_friction.smoothing_velocity",
-    "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy",
+    "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy", "controller.uncertainty",
 )
 _MAY_BE_INFINITE = ("current.max_deviation",)
 _SCHEMES = (

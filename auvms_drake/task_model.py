@@ -8,6 +8,7 @@ Computes task_space.task_terms once per sample (a cache entry) and exposes it:
     output task_bias (2)          eta = Lambda (J M^-1 h^ - Jdot v), N
     output jacobian (10)          J, row-major (2 x 5)
     output null_space_force (5)   N' tau_0, the posture force that leaves mu'' alone
+    state  posture_integral (3)   integral of the (psi, th1, th2) posture error, rad s
 """
 
 from __future__ import annotations
@@ -16,19 +17,24 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from auvms_drake.task_space import NominalModel, task_terms
+from auvms_drake.task_space import NominalModel, task_terms, wrap_angle
 
 
 class NominalTaskModel(LeafSystem):
-    def __init__(self, model: NominalModel, q_nominal, kp, kd):
+    def __init__(self, model: NominalModel, q_nominal, kp, kd, ki=(0.0, 0.0, 0.0), integral_limit=1.0, period=0.01):
         super().__init__()
         self.model = model
         self._q_nominal = list(q_nominal)
-        self._kp, self._kd = list(kp), list(kd)
+        self._kp, self._kd, self._ki = list(kp), list(kd), list(ki)
+        self._limit = integral_limit
+        self._h = period
         self.calls = 0
         self._q = self.DeclareVectorInputPort("q_measured", 5)
         self._v = self.DeclareVectorInputPort("v_measured", 5)
-        inputs = {self._q.ticket(), self._v.ticket()}
+        # Integral of the posture error (rad s), forward Euler at the control period.
+        self._posture_integral = self.DeclareDiscreteState(3)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        inputs = {self._q.ticket(), self._v.ticket(), self.xd_ticket()}
         self._cache = self.DeclareCacheEntry(
             "task_terms",
             ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._compute),
@@ -47,9 +53,22 @@ class NominalTaskModel(LeafSystem):
 
     def _compute(self, context, value):
         self.calls += 1
+        integral = context.get_discrete_state(self._posture_integral).get_value()
         value.set_value(
-            task_terms(self.model, self._q.Eval(context), self._v.Eval(context), self._q_nominal, self._kp, self._kd)
+            task_terms(
+                self.model, self._q.Eval(context), self._v.Eval(context), self._q_nominal, self._kp, self._kd,
+                integral, self._ki,
+            )
         )
+
+    def _update(self, context, discrete_state):
+        q = self._q.Eval(context)
+        integral = context.get_discrete_state(self._posture_integral).get_value()
+        new = [
+            min(max(integral[i] + self._h * wrap_angle(q[2 + i] - self._q_nominal[i]), -self._limit), self._limit)
+            for i in range(3)
+        ]
+        discrete_state.get_mutable_vector(self._posture_integral).SetFromVector(new)
 
     def _make_output(self, get):
         def calc(context, output):

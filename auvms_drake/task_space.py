@@ -16,9 +16,11 @@ Task space, mu = f(q), mu' = J v (operational-space form, Khatib 1987):
 
 Redundancy resolution (the paper is silent; docs/control.md): the dynamically consistent
 inverse Jbar = M^-1 J' Lambda gives the null-space projector N' = I - J' Jbar', which
-removes any effect of tau_0 on mu''. tau_0 = M^ (-Kp (q - q_nom) - Kd v) on the heading and
-the joints keeps the vehicle's heading and the arm's posture near nominal values while
-the vehicle's position follows from the task.
+removes any effect of tau_0 on mu''. tau_0 = M^ a_0 + h^ with a_0 = -Kp e - Kd e' - Ki
+integral(e) on e = (psi, th1, th2) - nominal and the vehicle part of a_0 chosen so that
+J a_0 = 0: the heading and the arm's posture return to nominal while the vehicle carries
+the end effector, and the integral rejects constant null-space loads (current drag and
+disturbance on the hull).
 """
 
 from __future__ import annotations
@@ -158,12 +160,14 @@ def end_effector_kinematics(q, v, p: RigidBodyParams):
     return mu, J, jdv
 
 
-def task_terms(model: NominalModel, q, v, q_nominal, kp, kd) -> TaskTerms:
+def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0.0, 0.0, 0.0), ki=(0.0, 0.0, 0.0)) -> TaskTerms:
     """Task-space model and the projected posture force at (q, v).
 
     One linear solve M^ [X_J, x_h] = [J', h^] gives Lambda = (J X_J)^-1 and
-    eta = Lambda (J x_h - Jdot v). For the posture force tau_0 = M^ a_0 the projection
-    needs no solve at all: Jbar' tau_0 = Lambda J M^-1 M^ a_0 = Lambda J a_0.
+    eta = Lambda (J x_h - Jdot v). The posture force is inverse dynamics in the null space,
+    tau_0 = M^ a_0 + h^ with a_0 = -Kp e - Kd e' - Ki integral(e) on [psi, th1, th2]: h^
+    carries the vehicle's own drag, which the posture loop must supply to make the vehicle
+    follow the arm. Its projection needs no new solve: Jbar' tau_0 = Lambda J (a_0 + x_h).
     """
     q = [float(x) for x in q]
     v = [float(x) for x in v]
@@ -179,8 +183,12 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd) -> TaskTerms:
     acc0 = np.zeros(5)
     for i in range(3):
         err = wrap_angle(q[2 + i] - q_nominal[i])
-        acc0[2 + i] = -kp[i] * err - kd[i] * v[2 + i]
-    tau_null = M @ acc0 - J.T @ (Lam @ (J @ acc0))
+        acc0[2 + i] = -kp[i] * err - kd[i] * v[2 + i] - ki[i] * posture_integral[i]
+    # The vehicle moves so that the posture change leaves the end effector in place
+    # (J a_0 = 0, J's x, y columns being the identity): a_0 is then a null-space
+    # acceleration, and N' (M^ a_0 + h^) produces exactly a_0 in the nominal model.
+    acc0[:2] = -(J[:, 2:] @ acc0[2:])
+    tau_null = M @ acc0 + h - J.T @ (Lam @ (J @ (acc0 + X[:, 2])))
     return TaskTerms(mu, J @ np.asarray(v), Lam, eta, J, tau_null)
 
 

@@ -1,0 +1,65 @@
+"""Benchmark: the 180 s paper scenario with the proposed controller, and fuzzy inference.
+
+Prints and saves JSON (default scripts/results/bench.json): wall time of
+Simulator.AdvanceTo (best of --repeat), real-time factor, integrator steps, calls per
+Python system, and the cost of one fuzzy inference call (best of 7 timeit batches).
+
+    python scripts/bench.py [--repeat 3] [--duration 180] [--controller proposed] [--out FILE]
+"""
+
+import argparse
+import json
+import pathlib
+import platform
+import timeit
+
+from auvms_drake.fuzzy import infer_scalar
+from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.simulate import advance, build_simulation
+
+
+def closed_loop(duration, controller):
+    scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}"])
+    sim = build_simulation(scenario, controller=controller)
+    wall = advance(sim, duration)
+    integrator = sim.simulator.get_integrator()
+    calls = {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems}
+    return {"wall_time_s": wall, "steps": integrator.get_num_steps_taken(), "python_system_calls": calls}
+
+
+def fuzzy_call_us():
+    number = 20000
+    best = min(timeit.repeat(lambda: infer_scalar(0.37, -0.12), number=number, repeat=7))
+    return 1e6 * best / number
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--duration", type=float, default=180.0)
+    parser.add_argument("--controller", default="proposed")
+    parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench.json"))
+    args = parser.parse_args()
+    runs = [closed_loop(args.duration, args.controller) for _ in range(args.repeat)]
+    best = min(runs, key=lambda r: r["wall_time_s"])
+    result = {
+        "benchmark": f"paper scenario, {args.controller} controller, every effect on",
+        "simulated_s": args.duration,
+        "wall_time_s_best": best["wall_time_s"],
+        "wall_time_s_all": [r["wall_time_s"] for r in runs],
+        "realtime_factor": args.duration / best["wall_time_s"],
+        "target_realtime_factor": 45.0,
+        "steps": best["steps"],
+        "python_system_calls": best["python_system_calls"],
+        "fuzzy_inference_us_per_call": fuzzy_call_us(),
+        "target_fuzzy_us_per_call": 10.0,
+        "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine()},
+    }
+    out = pathlib.Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
