@@ -247,10 +247,12 @@ class PIDGains:
 
 def _lpid_gains():
     # OPEN: the paper's K'P = 3.4, K'I = 4, K'D = 1 read in SI (N/m, N/(m s), N s/m) leave
-    # errors over 1 m even in ideal conditions (measured; docs/control.md), so they were
-    # not SI values. Retuned to the paper's own criterion: max error < 1 cm after 5 s in
-    # ideal conditions (measured 7.7 mm with these).
-    return PIDGains(KP=[2000.0, 2000.0], KI=[3000.0, 3000.0], KD=[200.0, 200.0], integral_limit=1.0)
+    # errors of metres even in ideal conditions (measured; docs/control.md), so they are
+    # not SI gains on a task force. Rule used instead: in the family KP = KI = k,
+    # KD = 0.12 k, the smallest k of {200, 500, 1000, 2000} that meets the paper's ideal-
+    # condition criterion (max error after 5 s < 1 cm) with a 2x margin (< 5 mm):
+    # k = 500 gives 2.7 mm (k = 200: 7.4 mm).
+    return PIDGains(KP=[500.0, 500.0], KI=[500.0, 500.0], KD=[60.0, 60.0], integral_limit=1.0)
 
 
 @dc.dataclass
