@@ -16,7 +16,6 @@ with M^_mu = task_inertia and eta = task_bias (the nominal C, D, G, F terms in t
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 LAWS = ("proposed", "nl-pid", "l-pid")
@@ -28,8 +27,8 @@ class TaskSpaceControlLaw(LeafSystem):
         if law not in LAWS:
             raise ValueError(f"unknown control law '{law}'; use one of {', '.join(LAWS)}")
         self.law = law
-        self._Kc = np.asarray(Kc, dtype=float)
-        self._L = np.asarray(Lambda, dtype=float)
+        self._Kc = [float(k) for k in Kc]
+        self._L = [float(k) for k in Lambda]
         self._desired = self.DeclareVectorInputPort("mu_desired", 6)
         self._mu = self.DeclareVectorInputPort("mu", 2)
         self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
@@ -46,8 +45,15 @@ class TaskSpaceControlLaw(LeafSystem):
             output.SetFromVector(feedback - tau_dis)
             return
         d = self._desired.Eval(context)
-        e = d[:2] - self._mu.Eval(context)
-        de = d[2:4] - self._mu_dot.Eval(context)
-        mu_r_ddot = d[4:] + 2 * self._L * de + self._L**2 * e
-        Lam = self._inertia.Eval(context).reshape(2, 2)
-        output.SetFromVector(Lam @ (mu_r_ddot + self._Kc * feedback) - tau_dis + self._bias.Eval(context))
+        mu = self._mu.Eval(context)
+        mu_dot = self._mu_dot.Eval(context)
+        L = self._inertia.Eval(context)
+        bias = self._bias.Eval(context)
+        a = []
+        for i in range(2):
+            lam = self._L[i]
+            e, de = d[i] - mu[i], d[2 + i] - mu_dot[i]
+            a.append(d[4 + i] + 2 * lam * de + lam * lam * e + self._Kc[i] * feedback[i])  # mu_r'' + Kc S
+        output.SetFromVector(
+            [L[0] * a[0] + L[1] * a[1] - tau_dis[0] + bias[0], L[2] * a[0] + L[3] * a[1] - tau_dis[1] + bias[1]]
+        )

@@ -52,7 +52,12 @@ class DisturbanceEstimator(LeafSystem):
     def _update(self, context, discrete_state):
         upsilon = context.get_discrete_state(self._upsilon).get_value()
         mu_dot = self._mu_dot.Eval(context)
-        Lam = self._inertia.Eval(context).reshape(2, 2)
+        L = self._inertia.Eval(context)
         residual = self._tau_ct.Eval(context) + upsilon + self._gamma * mu_dot - self._bias.Eval(context)
-        rhs = self._gamma * residual + self._kappa * self._feedback.Eval(context)
-        discrete_state.get_mutable_vector(self._upsilon).SetFromVector(upsilon - self._h * np.linalg.solve(Lam, rhs))
+        r0, r1 = (self._gamma * residual + self._kappa * self._feedback.Eval(context)).tolist()
+        # Lambda^-1 rhs for the 2 x 2 task inertia, in closed form
+        det = L[0] * L[3] - L[1] * L[2]
+        step = [(L[3] * r0 - L[1] * r1) / det, (L[0] * r1 - L[2] * r0) / det]
+        discrete_state.get_mutable_vector(self._upsilon).SetFromVector(
+            [upsilon[0] - self._h * step[0], upsilon[1] - self._h * step[1]]
+        )

@@ -37,6 +37,64 @@ from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
 _cos, _sin = math.cos, math.sin
 
 
+def _link_drag(coeffs, c, s, px, py, rate):
+    """World force and moment of a link's linear damping (drag.py) from its centre's
+    velocity (px, py) relative to the water, its angle's cos/sin and its absolute rate."""
+    da, dn, dw = coeffs
+    ub, vb = c * px + s * py, -s * px + c * py
+    return -(c * da * ub - s * dn * vb), -(s * da * ub + c * dn * vb), -dw * rate
+
+
+class SchurSolver:
+    """Solves [[A, B], [B', D]] y = r for the 5 x 5 symmetric mass matrix of the AUVMS.
+
+    A is the 2 x 2 x-y block, B its 2 x 3 coupling to (psi, th1, th2), D the 3 x 3 rest
+    (D00, D01, D02, D11, D12, D22). Factors once (A^-1 and the cofactors of the Schur
+    complement S = D - B' A^-1 B), then each solve costs ~40 float operations.
+    """
+
+    __slots__ = ("i00", "i01", "i11", "B0", "B1", "G0", "G1", "k", "dS")
+
+    def __init__(self, A00, A01, A11, B0, B1, D):
+        D00, D01, D02, D11, D12, D22 = D
+        det = A00 * A11 - A01 * A01
+        i00, i01, i11 = A11 / det, -A01 / det, A00 / det
+        G0 = [i00 * B0[j] + i01 * B1[j] for j in range(3)]  # rows of A^-1 B
+        G1 = [i01 * B0[j] + i11 * B1[j] for j in range(3)]
+        S00 = D00 - (B0[0] * G0[0] + B1[0] * G1[0])
+        S01 = D01 - (B0[0] * G0[1] + B1[0] * G1[1])
+        S02 = D02 - (B0[0] * G0[2] + B1[0] * G1[2])
+        S11 = D11 - (B0[1] * G0[1] + B1[1] * G1[1])
+        S12 = D12 - (B0[1] * G0[2] + B1[1] * G1[2])
+        S22 = D22 - (B0[2] * G0[2] + B1[2] * G1[2])
+        # cofactors of the symmetric 3 x 3 S
+        k00 = S11 * S22 - S12 * S12
+        k01 = S02 * S12 - S01 * S22
+        k02 = S01 * S12 - S02 * S11
+        self.k = (k00, k01, k02, S00 * S22 - S02 * S02, S01 * S02 - S00 * S12, S00 * S11 - S01 * S01)
+        self.dS = S00 * k00 + S01 * k01 + S02 * k02
+        self.i00, self.i01, self.i11, self.B0, self.B1, self.G0, self.G1 = i00, i01, i11, B0, B1, G0, G1
+
+    def __call__(self, r):
+        """y (tuple of 5) with M y = r."""
+        B0, B1, G0, G1 = self.B0, self.B1, self.G0, self.G1
+        y0 = self.i00 * r[0] + self.i01 * r[1]
+        y1 = self.i01 * r[0] + self.i11 * r[1]
+        z0 = r[2] - (B0[0] * y0 + B1[0] * y1)
+        z1 = r[3] - (B0[1] * y0 + B1[1] * y1)
+        z2 = r[4] - (B0[2] * y0 + B1[2] * y1)
+        k00, k01, k02, k11, k12, k22 = self.k
+        dS = self.dS
+        a2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
+        a3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
+        a4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
+        return (
+            y0 - (G0[0] * a2 + G0[1] * a3 + G0[2] * a4),
+            y1 - (G1[0] * a2 + G1[1] * a3 + G1[2] * a4),
+            a2, a3, a4,
+        )
+
+
 class HullAddedMassFastPath:
     """Drag (hull and links) plus exact hull added mass, in straight-line float math."""
 
@@ -96,26 +154,19 @@ class HullAddedMassFastPath:
             f2 = -(Nv * vv + Nvv * abs(vv) * vv + Nr * w0 + Nrr * abs(w0) * w0)
             f0 = c0 * X - s0 * Y
             f1 = s0 * X + c0 * Y
-            da, dn, dw = self.link1
-            if da or dn or dw:
-                px = rx + P1a[0] * w0 + g1x * v3
-                py = ry + P1a[1] * w0 + g1y * v3
-                ub, vb = c1 * px + s1 * py, -s1 * px + c1 * py
-                Fx = -(c1 * da * ub - s1 * dn * vb)
-                Fy = -(s1 * da * ub + c1 * dn * vb)
-                t = -dw * w1
+            if any(self.link1):
+                Fx, Fy, t = _link_drag(
+                    self.link1, c1, s1, rx + P1a[0] * w0 + g1x * v3, ry + P1a[1] * w0 + g1y * v3, w1
+                )
                 f0 += Fx
                 f1 += Fy
                 f2 += Fx * P1a[0] + Fy * P1a[1] + t
                 f3 += Fx * P1b[0] + Fy * P1b[1] + t
-            da, dn, dw = self.link2
-            if da or dn or dw:
-                px = rx + P2a[0] * w0 + P2b[0] * v3 + h2x * v4
-                py = ry + P2a[1] * w0 + P2b[1] * v3 + h2y * v4
-                ub, vb = c2 * px + s2 * py, -s2 * px + c2 * py
-                Fx = -(c2 * da * ub - s2 * dn * vb)
-                Fy = -(s2 * da * ub + c2 * dn * vb)
-                t = -dw * w2
+            if any(self.link2):
+                Fx, Fy, t = _link_drag(
+                    self.link2, c2, s2,
+                    rx + P2a[0] * w0 + P2b[0] * v3 + h2x * v4, ry + P2a[1] * w0 + P2b[1] * v3 + h2y * v4, w2,
+                )
                 f0 += Fx
                 f1 += Fy
                 f2 += Fx * P2a[0] + Fy * P2a[1] + t
@@ -162,45 +213,15 @@ class HullAddedMassFastPath:
     def __call__(self, x, vc, tau):
         """Generalized hydrodynamic force (list of 5) for state x, current vc, applied tau."""
         A00, A01, A11, B0, B1, D, f, Cv, b = self.terms(x, vc)
-        D00, D01, D02, D11, D12, D22 = D
         f0, f1, f2, f3, f4 = f
         b0, b1, b2 = b
         a66 = self.a[2]
         # ---- solve (M + K) v' = tau + f - C v - b by the Schur complement of A
-        r0 = tau[0] + f0 - Cv[0] - b0
-        r1 = tau[1] + f1 - Cv[1] - b1
-        r2 = tau[2] + f2 - Cv[2] - b2
-        r3 = tau[3] + f3 - Cv[3]
-        r4 = tau[4] + f4 - Cv[4]
-        det = A00 * A11 - A01 * A01
-        i00, i01, i11 = A11 / det, -A01 / det, A00 / det
-        # A^-1 B (2 x 3) and A^-1 r_a
-        G0 = [i00 * B0[j] + i01 * B1[j] for j in range(3)]
-        G1 = [i01 * B0[j] + i11 * B1[j] for j in range(3)]
-        y0 = i00 * r0 + i01 * r1
-        y1 = i01 * r0 + i11 * r1
-        S00 = D00 - (B0[0] * G0[0] + B1[0] * G1[0])
-        S01 = D01 - (B0[0] * G0[1] + B1[0] * G1[1])
-        S02 = D02 - (B0[0] * G0[2] + B1[0] * G1[2])
-        S11 = D11 - (B0[1] * G0[1] + B1[1] * G1[1])
-        S12 = D12 - (B0[1] * G0[2] + B1[1] * G1[2])
-        S22 = D22 - (B0[2] * G0[2] + B1[2] * G1[2])
-        z0 = r2 - (B0[0] * y0 + B1[0] * y1)
-        z1 = r3 - (B0[1] * y0 + B1[1] * y1)
-        z2 = r4 - (B0[2] * y0 + B1[2] * y1)
-        # symmetric 3 x 3 solve by cofactors
-        k00 = S11 * S22 - S12 * S12
-        k01 = S02 * S12 - S01 * S22
-        k02 = S01 * S12 - S02 * S11
-        k11 = S00 * S22 - S02 * S02
-        k12 = S01 * S02 - S00 * S12
-        k22 = S00 * S11 - S01 * S01
-        dS = S00 * k00 + S01 * k01 + S02 * k02
-        acc2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
-        acc3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
-        acc4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
-        acc0 = y0 - (G0[0] * acc2 + G0[1] * acc3 + G0[2] * acc4)
-        acc1 = y1 - (G1[0] * acc2 + G1[1] * acc3 + G1[2] * acc4)
+        solve = SchurSolver(A00, A01, A11, B0, B1, D)
+        acc0, acc1, acc2, _, _ = solve(
+            (tau[0] + f0 - Cv[0] - b0, tau[1] + f1 - Cv[1] - b1, tau[2] + f2 - Cv[2] - b2,
+             tau[3] + f3 - Cv[3], tau[4] + f4 - Cv[4])
+        )
 
         # ---- tau_A = -K v' - b, K on (x, y, psi) only
         K00 = A00 - self.mass

@@ -41,8 +41,10 @@ class RedundancyResolution(LeafSystem):
         )
 
     def _split(self, context, value):
-        J = self._J.Eval(context).reshape(2, 5)
-        tau = J.T @ self._tau_ct.Eval(context) + self._null.Eval(context)
+        J = self._J.Eval(context)
+        F0, F1 = self._tau_ct.Eval(context)
+        null = self._null.Eval(context)
+        tau = [J[k] * F0 + J[5 + k] * F1 + null[k] for k in range(5)]  # J' tau_ct + N' tau_0
         value.set_value(body_wrench_and_joint_torques(tau, self._q.Eval(context)[2]))
 
 

@@ -136,9 +136,8 @@ def wrap_angle(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def end_effector_kinematics(q, v, p: RigidBodyParams):
-    """(mu, J, Jdot v) of the end effector in scalar math (kinematics.py holds the general
-    forms; tests hold them equal)."""
+def _end_effector_rows(q, v, p: RigidBodyParams):
+    """(mu, J row 0, J row 1, Jdot v) of the end effector as plain floats."""
     a0 = q[2]
     a1 = a0 + q[3]
     a2 = a1 + q[4]
@@ -146,55 +145,82 @@ def end_effector_kinematics(q, v, p: RigidBodyParams):
     w0 = v[2]
     w1 = w0 + v[3]
     w2 = w1 + v[4]
-    mu = np.array([q[0] + p.Lv * c0 + p.L1 * c1 + p.L2 * c2, q[1] + p.Lv * s0 + p.L1 * s1 + p.L2 * s2])
     j4x, j4y = -p.L2 * s2, p.L2 * c2
     j3x, j3y = j4x - p.L1 * s1, j4y + p.L1 * c1
     j2x, j2y = j3x - p.Lv * s0, j3y + p.Lv * c0
-    J = np.array([[1.0, 0.0, j2x, j3x, j4x], [0.0, 1.0, j2y, j3y, j4y]])
-    jdv = np.array(
-        [
-            -(p.Lv * c0 * w0 * w0 + p.L1 * c1 * w1 * w1 + p.L2 * c2 * w2 * w2),
-            -(p.Lv * s0 * w0 * w0 + p.L1 * s1 * w1 * w1 + p.L2 * s2 * w2 * w2),
-        ]
+    mu = (q[0] + p.Lv * c0 + p.L1 * c1 + p.L2 * c2, q[1] + p.Lv * s0 + p.L1 * s1 + p.L2 * s2)
+    jdv = (
+        -(p.Lv * c0 * w0 * w0 + p.L1 * c1 * w1 * w1 + p.L2 * c2 * w2 * w2),
+        -(p.Lv * s0 * w0 * w0 + p.L1 * s1 * w1 * w1 + p.L2 * s2 * w2 * w2),
     )
-    return mu, J, jdv
+    return mu, [1.0, 0.0, j2x, j3x, j4x], [0.0, 1.0, j2y, j3y, j4y], jdv
+
+
+def end_effector_kinematics(q, v, p: RigidBodyParams):
+    """(mu, J, Jdot v) of the end effector as arrays (kinematics.py holds the general forms;
+    tests hold them equal)."""
+    mu, j0, j1, jdv = _end_effector_rows(q, v, p)
+    return np.array(mu), np.array([j0, j1]), np.array(jdv)
 
 
 def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0.0, 0.0, 0.0), ki=(0.0, 0.0, 0.0)) -> TaskTerms:
     """Task-space model and the projected posture force at (q, v).
 
-    One linear solve M^ [X_J, x_h] = [J', h^] gives Lambda = (J X_J)^-1 and
-    eta = Lambda (J x_h - Jdot v). The posture force is inverse dynamics in the null space,
-    tau_0 = M^ a_0 + h^ with a_0 = -Kp e - Kd e' - Ki integral(e) on [psi, th1, th2]: h^
-    carries the vehicle's own drag, which the posture loop must supply to make the vehicle
-    follow the arm. Its projection needs no new solve: Jbar' tau_0 = Lambda J (a_0 + x_h).
+    Solves with the factored M^ (hydrodynamics.SchurSolver): X = M^-1 J' gives
+    Lambda = (J X)^-1, x_h = M^-1 h^ gives eta = Lambda (J x_h - Jdot v). The posture force
+    is inverse dynamics in the null space, tau_0 = M^ a_0 + h^, with a_0 = -Kp e - Kd e' -
+    Ki integral(e) on [psi, th1, th2] and its vehicle part chosen so that J a_0 = 0; h^
+    carries the vehicle's own drag, which the posture loop must supply for the vehicle to
+    follow the arm. Then Jbar' tau_0 = Lambda J M^-1 tau_0 = Lambda J x_h (as J a_0 = 0).
+    Scalar float arithmetic: this runs at every control sample.
     """
+    from auvms_drake.hydrodynamics import SchurSolver
+
     q = [float(x) for x in q]
     v = [float(x) for x in v]
-    M, h = model.dynamics(q, v)
-    mu, J, jdv = end_effector_kinematics(q, v, model.params)
-    rhs = np.empty((5, 3))
-    rhs[:, :2] = J.T
-    rhs[:, 2] = h
-    X = np.linalg.solve(M, rhs)
-    Lam = _inv2(J @ X[:, :2])
-    eta = Lam @ (J @ X[:, 2] - jdv)
-    # Posture: heading and joints towards nominal, as an acceleration through M^.
-    acc0 = np.zeros(5)
+    A00, A01, A11, B0, B1, D, f, Cv, b = model._fast.terms(q + v, (0.0, 0.0))
+    h = [Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]]
+    if model.friction is not None:
+        fr = model.friction
+        for i in range(2):
+            h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
+    solve = SchurSolver(A00, A01, A11, B0, B1, D)
+    mu, j0, j1, jdv = _end_effector_rows(q, v, model.params)
+
+    def dot(a, c):
+        return a[0] * c[0] + a[1] * c[1] + a[2] * c[2] + a[3] * c[3] + a[4] * c[4]
+
+    X0, X1, xh = solve(j0), solve(j1), solve(h)
+    # Lambda = (J M^-1 J')^-1, a symmetric 2 x 2
+    p, r, s = dot(j0, X0), dot(j0, X1), dot(j1, X1)
+    det = p * s - r * r
+    L00, L01, L11 = s / det, -r / det, p / det
+    w0, w1 = dot(j0, xh), dot(j1, xh)
+    t0, t1 = w0 - jdv[0], w1 - jdv[1]
+    eta = (L00 * t0 + L01 * t1, L01 * t0 + L11 * t1)
+    a = [0.0, 0.0, 0.0, 0.0, 0.0]
     for i in range(3):
         err = wrap_angle(q[2 + i] - q_nominal[i])
-        acc0[2 + i] = -kp[i] * err - kd[i] * v[2 + i] - ki[i] * posture_integral[i]
+        a[2 + i] = -kp[i] * err - kd[i] * v[2 + i] - ki[i] * posture_integral[i]
     # The vehicle moves so that the posture change leaves the end effector in place
     # (J a_0 = 0, J's x, y columns being the identity): a_0 is then a null-space
     # acceleration, and N' (M^ a_0 + h^) produces exactly a_0 in the nominal model.
-    acc0[:2] = -(J[:, 2:] @ acc0[2:])
-    tau_null = M @ acc0 + h - J.T @ (Lam @ (J @ (acc0 + X[:, 2])))
-    return TaskTerms(mu, J @ np.asarray(v), Lam, eta, J, tau_null)
-
-
-def _inv2(A):
-    det = A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]
-    return np.array([[A[1, 1], -A[0, 1]], [-A[1, 0], A[0, 0]]]) / det
+    a[0] = -(j0[2] * a[2] + j0[3] * a[3] + j0[4] * a[4])
+    a[1] = -(j1[2] * a[2] + j1[3] * a[3] + j1[4] * a[4])
+    D00, D01, D02, D11, D12, D22 = D
+    Ma = [
+        A00 * a[0] + A01 * a[1] + B0[0] * a[2] + B0[1] * a[3] + B0[2] * a[4],
+        A01 * a[0] + A11 * a[1] + B1[0] * a[2] + B1[1] * a[3] + B1[2] * a[4],
+        B0[0] * a[0] + B1[0] * a[1] + D00 * a[2] + D01 * a[3] + D02 * a[4],
+        B0[1] * a[0] + B1[1] * a[1] + D01 * a[2] + D11 * a[3] + D12 * a[4],
+        B0[2] * a[0] + B1[2] * a[1] + D02 * a[2] + D12 * a[3] + D22 * a[4],
+    ]
+    F0, F1 = L00 * w0 + L01 * w1, L01 * w0 + L11 * w1
+    tau_null = [Ma[k] + h[k] - (j0[k] * F0 + j1[k] * F1) for k in range(5)]
+    return TaskTerms(
+        np.array(mu), np.array([dot(j0, v), dot(j1, v)]), np.array([[L00, L01], [L01, L11]]),
+        np.array(eta), np.array([j0, j1]), np.array(tau_null),
+    )
 
 
 def generalized_force(terms: TaskTerms, F):

@@ -6,7 +6,6 @@ Python LeafSystem, a function of time only:
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.trajectory import Trajectory
@@ -20,4 +19,4 @@ class DesiredTrajectory(LeafSystem):
 
     def _calc(self, context, output):
         p, v, a = self.trajectory(context.get_time())
-        output.SetFromVector(np.concatenate([p, v, a]))
+        output.SetFromVector([p[0], p[1], v[0], v[1], a[0], a[1]])

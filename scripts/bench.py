@@ -8,12 +8,11 @@ Python system, and the cost of one fuzzy inference call (best of 7 timeit batche
 """
 
 import argparse
-import json
 import pathlib
-import platform
 import timeit
 
 from auvms_drake.fuzzy import infer_scalar
+from auvms_drake.bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
 
@@ -53,12 +52,9 @@ def main():
         "python_system_calls": best["python_system_calls"],
         "fuzzy_inference_us_per_call": fuzzy_call_us(),
         "target_fuzzy_us_per_call": 10.0,
-        "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine()},
+        "machine": machine_info(),
     }
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps(result, indent=2))
+    save_and_print(result, args.out)
 
 
 if __name__ == "__main__":

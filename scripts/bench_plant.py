@@ -8,10 +8,9 @@ evaluations, and calls per Python system. No Meshcat, no output files: simulatio
 """
 
 import argparse
-import json
 import pathlib
-import platform
 
+from auvms_drake.bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
 
@@ -50,12 +49,9 @@ def main():
         "derivative_evaluations": best["derivative_evaluations"],
         "us_per_derivative_evaluation": 1e6 * best["wall_time_s"] / best["derivative_evaluations"],
         "python_system_calls": best["python_system_calls"],
-        "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine()},
+        "machine": machine_info(),
     }
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps(result, indent=2))
+    save_and_print(result, args.out)
 
 
 if __name__ == "__main__":

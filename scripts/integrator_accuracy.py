@@ -7,11 +7,11 @@ moves) with each setting and compares the end-effector path with RK5 at accuracy
 """
 
 import argparse
-import json
 import pathlib
 
 import numpy as np
 
+from auvms_drake.bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation, timeseries
 
@@ -47,11 +47,8 @@ def main():
             "wall_time_s": wall,
             "derivative_evaluations": evals,
         }
-    result = {"duration_s": args.duration, "reference": "runge_kutta5, accuracy 1e-10", "settings": rows}
-    out = pathlib.Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
-    print(json.dumps(result, indent=2))
+    result = {"duration_s": args.duration, "reference": "runge_kutta5, accuracy 1e-10", "settings": rows, "machine": machine_info()}
+    save_and_print(result, args.out)
 
 
 if __name__ == "__main__":
