@@ -8,8 +8,9 @@ seconds and starting where the previous one ended:
   s(tau) = 3 tau^2 - 2 tau^3 (zero velocity at both ends).
 - Arc: turn about `center` by `sweep_deg` (positive counter-clockwise); the angle moves at a
   constant rate ("constant", as the paper's arcs at 3 deg/s) or with the smooth step.
-- Waypoints: pass through `points` at `times` (seconds from the segment start, first 0)
-  with a clamped cubic spline: C2 inside, zero velocity at both ends.
+- Waypoints: pass through each knot's `position_W` at its `time` (seconds from the
+  segment start, first 0) with a clamped cubic spline: C2 inside, zero velocity at both
+  ends.
 
 The paper's trajectory (eqs. 42-43, PAPER.md section 5) is exactly: from (2.5, 0.5) a smooth
 step to (2.5, 2.5) in 30 s; a quarter arc about (2.5, 1.7) sweeping +90 deg and one about
@@ -46,13 +47,26 @@ class Arc:
 
 
 @dc.dataclass
+class Knot:
+    time: float = 0.0  # s from the segment's start
+    position_W: typing.List[float] = dc.field(default_factory=lambda: [0.0, 0.0])
+
+
+@dc.dataclass
 class Waypoints:
-    times: typing.List[float] = dc.field(default_factory=lambda: [0.0, 1.0])
-    points: typing.List[typing.List[float]] = dc.field(default_factory=lambda: [[0.0, 0.0], [0.0, 0.0]])
+    knots: typing.List[Knot] = dc.field(default_factory=lambda: [Knot(0.0), Knot(1.0)])
+
+    @property
+    def times(self):
+        return [k.time for k in self.knots]
+
+    @property
+    def points(self):
+        return [k.position_W for k in self.knots]
 
     @property
     def duration(self) -> float:
-        return self.times[-1]
+        return self.knots[-1].time
 
 
 Segment = typing.Union[Hold, SmoothStep, Arc, Waypoints]

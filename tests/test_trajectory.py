@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from auvms_drake.trajectory import Arc, Hold, SmoothStep, Trajectory, TrajectoryConfig, Waypoints, paper_formula
+from auvms_drake.trajectory import Arc, Hold, Knot, SmoothStep, Trajectory, TrajectoryConfig, Waypoints, paper_formula
 
 
 def _check_derivatives(traj, times, h=1e-5):
@@ -50,14 +50,15 @@ def test_derivatives_are_consistent_everywhere():
     _check_derivatives(traj, [5, 20, 44, 71, 101, 133, 166])
     user = Trajectory(TrajectoryConfig(start_W=[0, 0], segments=[
         Hold(2.0), SmoothStep([1.0, 0.5], 4.0), Arc([1.0, 0.0], -120.0, 5.0, "smooth"),
-        Waypoints([0.0, 2.0, 3.0, 6.0], [[0, 0], [0.5, 0.4], [0.2, 1.0], [0.0, 0.0]]),
+        Waypoints([Knot(0.0, [0, 0]), Knot(2.0, [0.5, 0.4]), Knot(3.0, [0.2, 1.0]), Knot(6.0, [0.0, 0.0])]),
     ]))
     _check_derivatives(user, [1.0, 3.3, 7.7, 9.1, 12.2, 13.5, 15.9, 16.5])
 
 
 def test_waypoints_pass_through_points_and_start_and_end_at_rest():
     pts = [[0, 0], [1, 2], [3, 1], [3, 3]]
-    traj = Trajectory(TrajectoryConfig(start_W=[0, 0], segments=[Waypoints([0, 1, 2.5, 4], pts)]))
+    knots = [Knot(t, p) for t, p in zip([0, 1, 2.5, 4], pts)]
+    traj = Trajectory(TrajectoryConfig(start_W=[0, 0], segments=[Waypoints(knots)]))
     for t, p in zip([0, 1, 2.5, 4], pts):
         np.testing.assert_allclose(traj(t)[0], p, atol=1e-12)
     np.testing.assert_allclose(traj(0)[1], 0, atol=1e-12)
@@ -72,3 +73,16 @@ def test_smooth_arc_starts_and_stops_at_rest_and_holds_after_end():
     np.testing.assert_allclose(traj(0)[1], 0, atol=1e-12)
     np.testing.assert_allclose(traj(2.0 - 1e-9)[1], 0, atol=1e-8)
     np.testing.assert_allclose(traj(5.0)[0], [0, 1], atol=1e-12)
+
+
+def test_trajectory_segments_load_from_scenario_yaml():
+    from auvms_drake.scenario_io import load_scenario
+
+    scenario = load_scenario("custom_trajectory")
+    traj = Trajectory(scenario.controller.trajectory)
+    assert traj.end_time == 60.0
+    np.testing.assert_allclose(traj(5.0)[0], [2.5, 0.5], atol=1e-12)
+    np.testing.assert_allclose(traj(20.0)[0], [2.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(traj(40.0)[0], [2.0, 2.0], atol=1e-12)  # half turn about (2, 1.5)
+    np.testing.assert_allclose(traj(48.0)[0], [2.4, 2.2], atol=1e-12)
+    _check_derivatives(traj, [3.0, 12.0, 30.0, 44.0, 55.0])
