@@ -27,7 +27,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, ZeroOrderHold
 
 from auvms_drake.current import OceanCurrent
 from auvms_drake.disturbance import ExternalDisturbance, is_constant_world
@@ -54,8 +54,8 @@ class AuvmsPlantHandles:
     joint_motors: object
     sensors: object
     hydrodynamics: object | None
-    body_wrench_input: object  # ThrustAllocator body_wrench_B (3)
-    joint_torque_input: object  # JointMotors torque_command (2)
+    body_wrench_input: object  # held, then to the ThrustAllocator: body wrench [X, Y, N]_B (3)
+    joint_torque_input: object  # held, then to the JointMotors: torque command (2)
     python_systems: list
 
 
@@ -73,13 +73,20 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
         if not is_constant_world(scenario.disturbance):
             builder.Connect(state, disturbance.GetInputPort("state"))
 
-    # Actuators: thrust allocation, thrusters, joint motors.
-    allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters, scenario.control_period))
+    # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHold),
+    # which also keeps the Python allocator cached between samples.
+    wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
+    wrench_hold.set_name("body_wrench_hold")
+    torque_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 2))
+    torque_hold.set_name("joint_torque_hold")
+    allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
     allocator.set_name("thrust_allocator")
+    builder.Connect(wrench_hold.get_output_port(), allocator.GetInputPort("body_wrench_B"))
     thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
     builder.Connect(allocator.GetOutputPort("thrust_command"), thrusters.GetInputPort("thrust_command"))
     builder.Connect(state, thrusters.GetInputPort("state"))
     motors = builder.AddSystem(JointMotors(scenario.joint_motors))
+    builder.Connect(torque_hold.get_output_port(), motors.GetInputPort("torque_command"))
 
     # Every generalized force the water does not make: tau + d - F.
     forces = [thrusters.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
@@ -125,8 +132,8 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
         joint_motors=motors,
         sensors=sensors,
         hydrodynamics=hydrodynamics,
-        body_wrench_input=allocator.GetInputPort("body_wrench_B"),
-        joint_torque_input=motors.GetInputPort("torque_command"),
+        body_wrench_input=wrench_hold.get_input_port(),
+        joint_torque_input=torque_hold.get_input_port(),
         python_systems=python_systems,
     )
 

@@ -65,6 +65,7 @@ def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None)
     simulator = Simulator(diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
     _set_initial_conditions(diagram, simulator.get_mutable_context(), handles, scenario)
+    _latch_holds(diagram, simulator.get_mutable_context())
     _install_divergence_monitor(simulator, handles.plant)
     return BuiltSimulation(diagram, simulator, handles, loggers, visualizer, control)
 
@@ -72,9 +73,8 @@ def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None)
 def add_controller(builder, handles, scenario: Scenario, law: str):
     """Wires the controller sub-diagram between the sensors and the actuators.
 
-    The thrust allocator already samples the body wrench; a C++ ZeroOrderHold holds the
-    joint torques and another the diagnostics, so nothing evaluates the Python controller
-    between samples.
+    The plant side holds the commands (C++ ZeroOrderHolds, diagram.py) and another hold
+    keeps the diagnostics, so nothing evaluates the Python controller between samples.
     """
     control = make_controller(scenario, law, handles.params)
     ctrl = builder.AddSystem(control.diagram)
@@ -82,10 +82,7 @@ def add_controller(builder, handles, scenario: Scenario, law: str):
     builder.Connect(sensors.GetOutputPort("q_measured"), ctrl.GetInputPort("q_measured"))
     builder.Connect(sensors.GetOutputPort("v_measured"), ctrl.GetInputPort("v_measured"))
     builder.Connect(ctrl.GetOutputPort("body_wrench_B"), handles.body_wrench_input)
-    hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 2))
-    hold.set_name("joint_torque_hold")
-    builder.Connect(ctrl.GetOutputPort("joint_torques"), hold.get_input_port())
-    builder.Connect(hold.get_output_port(), handles.joint_torque_input)
+    builder.Connect(ctrl.GetOutputPort("joint_torques"), handles.joint_torque_input)
     diag_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 6))
     diag_hold.set_name("diagnostics_hold")
     builder.Connect(ctrl.GetOutputPort("diagnostics"), diag_hold.get_input_port())
@@ -104,6 +101,24 @@ def _set_initial_conditions(diagram, context, handles, scenario: Scenario):
     if scenario.sensors.dynamics_enabled:
         lag = handles.sensors.GetSubsystemByName("sensor_dynamics")
         lag.set_initial_output_value(lag.GetMyMutableContextFromRoot(context), np.concatenate([q0, v0]))
+
+
+def _latch_holds(diagram, context):
+    """Starts every ZeroOrderHold at its input's value at t = 0 (not at zero), so the
+    first logged sample already shows the first command."""
+    holds = []
+
+    def collect(system):
+        for sub in system.GetSystems() if hasattr(system, "GetSystems") else ():
+            if isinstance(sub, ZeroOrderHold):
+                holds.append(sub)
+            collect(sub)
+
+    collect(diagram)
+    # No hold here feeds another hold's input, so the order does not matter.
+    for hold in holds:
+        hold_context = hold.GetMyMutableContextFromRoot(context)
+        hold.SetVectorState(hold_context, hold.get_input_port().Eval(hold_context))
 
 
 def _install_divergence_monitor(simulator, plant):

@@ -1,7 +1,9 @@
 """Thrusters: allocation, limits, first-order dynamics, and the force on the hull.
 
-Block `ThrustAllocator` (Python LeafSystem, discrete at the control period):
-    input  body_wrench_B (3)     desired [X, Y, N] on the hull, N and N m, frame B
+Block `ThrustAllocator` (Python LeafSystem, a pure function of its input):
+    input  body_wrench_B (3)     desired [X, Y, N] on the hull, N and N m, frame B; a held
+                                 (sampled) or constant signal, so the allocation is
+                                 computed once per sample and cached in between
     output thrust_command (4)    per-thruster thrust, N (allocation.py)
     output saturation_scale (1)  1 when feasible, < 1 when the wrench was scaled down
 
@@ -16,7 +18,8 @@ Block `Thrusters` (Diagram of C++ blocks):
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
 from pydrake.systems.primitives import FirstOrderLowPassFilter, PassThrough, Saturation
 
 from auvms_drake.allocation import allocate, allocation_matrix
@@ -25,27 +28,36 @@ from auvms_drake.symbolic_block import symbolic_block
 
 
 class ThrustAllocator(LeafSystem):
-    """Sampled allocation of a body wrench to the four thrusters (see module docstring)."""
+    """Allocation of a body wrench to the thrusters (see module docstring).
 
-    def __init__(self, cfg: ThrusterConfig, period: float):
+    Both outputs depend on the input port alone (not on time or state), so Drake keeps
+    them cached while the held command does not change: the integrator's stages between
+    samples cost no Python call.
+    """
+
+    def __init__(self, cfg: ThrusterConfig):
         super().__init__()
         self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units)).tolist()
         self._max = cfg.max_thrust
         n = len(cfg.units)
         self.calls = 0
         self._wrench = self.DeclareVectorInputPort("body_wrench_B", 3)
-        self._cmd = self.DeclareDiscreteState(n)
-        self._scale = self.DeclareDiscreteState(np.ones(1))
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareInitializationDiscreteUpdateEvent(self._update)
-        self.DeclareStateOutputPort("thrust_command", self._cmd)
-        self.DeclareStateOutputPort("saturation_scale", self._scale)
+        self._cache = self.DeclareCacheEntry(
+            "allocation",
+            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._allocate),
+            prerequisites_of_calc={self._wrench.ticket()},
+        )
+        deps = {self._cache.ticket()}
+        self.DeclareVectorOutputPort(
+            "thrust_command", n, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]), prerequisites_of_calc=deps
+        )
+        self.DeclareVectorOutputPort(
+            "saturation_scale", 1, lambda c, o: o.SetAtIndex(0, self._cache.Eval(c)[1]), prerequisites_of_calc=deps
+        )
 
-    def _update(self, context, discrete_state):
+    def _allocate(self, context, value):
         self.calls += 1
-        f, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
-        discrete_state.get_mutable_vector(self._cmd).SetFromVector(f)
-        discrete_state.get_mutable_vector(self._scale).SetAtIndex(0, scale)
+        value.set_value(allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max))
 
 
 def thrust_generalized_force(psi, thrusts, B):
