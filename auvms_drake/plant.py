@@ -54,7 +54,9 @@ def rigid_body_params(plant) -> RigidBodyParams:
     joint2 = plant.GetJointByName("th2").frame_on_parent().GetFixedPoseInBodyFrame().translation()[0]
     joint1 = plant.GetJointByName("th1").frame_on_parent().GetFixedPoseInBodyFrame().translation()[0]
     ee = plant.GetFrameByName("end_effector").GetFixedPoseInBodyFrame().translation()[0]
-    return RigidBodyParams(
+    # Plain floats: numpy scalars here would make every downstream scalar operation a
+    # numpy ufunc call (~10x slower; measured with callgrind in the hydrodynamics block).
+    values = dict(
         m=body("hull").default_mass(),
         Iz=izz("hull"),
         m1=body("link1").default_mass(),
@@ -67,6 +69,7 @@ def rigid_body_params(plant) -> RigidBodyParams:
         Iz1=izz("link1"),
         Iz2=izz("link2"),
     )
+    return RigidBodyParams(**{k: float(v) for k, v in values.items()})
 
 
 def initial_configuration(cfg, params: RigidBodyParams) -> np.ndarray:
