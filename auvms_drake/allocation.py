@@ -37,5 +37,6 @@ def allocate(B_pinv, wrench_B, max_thrust: float):
     peak = max(abs(x) for x in f) if f else 0.0
     if peak > max_thrust:
         scale = max_thrust / peak
-        return np.array([x * scale for x in f]), scale
+        # the clip only removes rounding: after scaling, max |f_i| = max_thrust
+        return np.array([min(max(x * scale, -max_thrust), max_thrust) for x in f]), scale
     return np.array(f), 1.0

@@ -55,7 +55,7 @@ class AuvmsPlantHandles:
     sensors: object
     hydrodynamics: object | None
     body_wrench_input: object  # held, then to the ThrustAllocator: body wrench [X, Y, N]_B (3)
-    joint_torque_input: object  # held, then to the JointMotors: torque command (2)
+    joint_torque_input: object  # JointMotors torque_command (2), limited then held inside
     python_systems: list
 
 
@@ -73,20 +73,18 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
         if not is_constant_world(scenario.disturbance):
             builder.Connect(state, disturbance.GetInputPort("state"))
 
-    # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHold),
-    # which also keeps the Python allocator cached between samples.
+    # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHolds:
+    # the body wrench here, which keeps the Python allocator cached between samples, and
+    # the joint torques inside the motor block).
     wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
     wrench_hold.set_name("body_wrench_hold")
-    torque_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 2))
-    torque_hold.set_name("joint_torque_hold")
     allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
     allocator.set_name("thrust_allocator")
     builder.Connect(wrench_hold.get_output_port(), allocator.GetInputPort("body_wrench_B"))
     thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
     builder.Connect(allocator.GetOutputPort("thrust_command"), thrusters.GetInputPort("thrust_command"))
     builder.Connect(state, thrusters.GetInputPort("state"))
-    motors = builder.AddSystem(JointMotors(scenario.joint_motors))
-    builder.Connect(torque_hold.get_output_port(), motors.GetInputPort("torque_command"))
+    motors = builder.AddSystem(JointMotors(scenario.joint_motors, scenario.control_period))
 
     # Every generalized force the water does not make: tau + d - F.
     forces = [thrusters.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
@@ -133,7 +131,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
         sensors=sensors,
         hydrodynamics=hydrodynamics,
         body_wrench_input=wrench_hold.get_input_port(),
-        joint_torque_input=torque_hold.get_input_port(),
+        joint_torque_input=motors.GetInputPort("torque_command"),
         python_systems=python_systems,
     )
 

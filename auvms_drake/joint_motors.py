@@ -2,7 +2,9 @@
 
 Block `JointMotors` (Diagram of C++ blocks):
     input  torque_command (2)     N m on th1, th2
-    output torque (2)             T tau' = sat(tau_cmd) - tau   (T = 0: no lag)
+    output torque (2)             T tau' = sat(tau_cmd[k]) - tau   (T = 0: no lag), the
+                                  limited command latched every control period (the
+                                  motor drivers' command interface)
     output generalized_force (5)  [0, 0, 0, tau1, tau2]
 """
 
@@ -10,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import FirstOrderLowPassFilter, MatrixGain, PassThrough, Saturation
+from pydrake.systems.primitives import FirstOrderLowPassFilter, MatrixGain, PassThrough, Saturation, ZeroOrderHold
 
 from auvms_drake.scenario import JointMotorConfig
 
@@ -18,17 +20,21 @@ from auvms_drake.scenario import JointMotorConfig
 JOINT_SELECTION = np.vstack([np.zeros((3, 2)), np.eye(2)])
 
 
-def JointMotors(cfg: JointMotorConfig):
+def JointMotors(cfg: JointMotorConfig, period: float):
     """The joint-motor block; see the module docstring for its ports."""
     builder = DiagramBuilder()
     tmax = np.asarray(cfg.max_torque, dtype=float)
     limit = builder.AddSystem(Saturation(-tmax, tmax))
     limit.set_name("torque_limit")
+    # Latching after the limit keeps Saturation out of every integrator stage.
+    hold = builder.AddSystem(ZeroOrderHold(period, 2))
+    hold.set_name("torque_command_hold")
+    builder.Connect(limit.get_output_port(), hold.get_input_port())
     lag = builder.AddSystem(FirstOrderLowPassFilter(cfg.time_constant, 2) if cfg.time_constant > 0 else PassThrough(2))
     lag.set_name("motor_dynamics")
     to_force = builder.AddSystem(MatrixGain(JOINT_SELECTION))
     to_force.set_name("joint_to_generalized")
-    builder.Connect(limit.get_output_port(), lag.get_input_port())
+    builder.Connect(hold.get_output_port(), lag.get_input_port())
     builder.Connect(lag.get_output_port(), to_force.get_input_port())
     builder.ExportInput(limit.get_input_port(), "torque_command")
     builder.ExportOutput(lag.get_output_port(), "torque")

@@ -10,8 +10,9 @@ Block `ThrustAllocator` (Python LeafSystem, a pure function of its input):
 Block `Thrusters` (Diagram of C++ blocks):
     input  thrust_command (4)    N
     input  state (10)            plant [q; v] (the heading rotates B into W)
-    output thrust (4)            actual thrusts: saturated command through the lag
-                                 T f' = sat(f_cmd) - f   (T = 0: no lag)
+    output thrust (4)            actual thrusts: the command through the lag
+                                 T f' = f_cmd - f   (T = 0: no lag); the allocator keeps
+                                 |f_cmd| <= max_thrust
     output generalized_force (5) [R(psi) (B f)_xy; (B f)_N; 0; 0] on [x, y, psi, th1, th2]
 """
 
@@ -20,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
-from pydrake.systems.primitives import FirstOrderLowPassFilter, PassThrough, Saturation
+from pydrake.systems.primitives import FirstOrderLowPassFilter, PassThrough
 
 from auvms_drake.allocation import allocate, allocation_matrix
 from auvms_drake.scenario import ThrusterConfig
@@ -74,14 +75,13 @@ def Thrusters(cfg: ThrusterConfig):
     n = len(cfg.units)
     B = allocation_matrix(cfg.units)
     builder = DiagramBuilder()
-    limit = builder.AddSystem(Saturation(-cfg.max_thrust * np.ones(n), cfg.max_thrust * np.ones(n)))
-    limit.set_name("thrust_limit")
+    # No saturation block: the allocator never commands more than max_thrust, and a C++
+    # Saturation here would be re-evaluated at every integrator stage.
     if cfg.time_constant > 0:
         lag = builder.AddSystem(FirstOrderLowPassFilter(cfg.time_constant, n))
     else:
         lag = builder.AddSystem(PassThrough(n))
     lag.set_name("thruster_dynamics")
-    builder.Connect(limit.get_output_port(), lag.get_input_port())
     to_force = builder.AddSystem(
         symbolic_block(
             "thrust_to_generalized_force",
@@ -91,7 +91,7 @@ def Thrusters(cfg: ThrusterConfig):
         )
     )
     builder.Connect(lag.get_output_port(), to_force.GetInputPort("thrust"))
-    builder.ExportInput(limit.get_input_port(), "thrust_command")
+    builder.ExportInput(lag.get_input_port(), "thrust_command")
     builder.ExportInput(to_force.GetInputPort("state"), "state")
     builder.ExportOutput(lag.get_output_port(), "thrust")
     builder.ExportOutput(to_force.get_output_port(), "generalized_force")
