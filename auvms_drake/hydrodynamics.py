@@ -11,8 +11,8 @@ This block runs at every integrator stage, so it has a hand-expanded scalar path
 Jacobian columns are computed once and shared by drag, M(q), C(q, v) v and the Schur
 complement solve of (M + K) v' = rhs. Tests hold it equal to the general laws
 `drag_generalized_force` + `added_mass_force` (1e-10), which are used when the links carry
-added mass. Measured in the 180 s paper run: ~64 us per call with the general laws, ~20 us
-with the fast path (scripts/bench_plant.py, docs/modeling.md).
+added mass. The fast path costs 7.6 us per call in `timeit`, the general laws 70 us (the
+paper case, same state); `scripts/bench_plant.py` measures the whole run.
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
     input  state (10)             plant [q; v]: m, rad, m/s, rad/s

@@ -12,7 +12,7 @@ from auvms_drake.redundancy import RedundancyResolution
 from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig
 from auvms_drake.simulate import build_simulation, tracking_metrics
 from auvms_drake.task_space import NominalModel, task_terms
-from conftest import make_scenario, plant_acceleration, run
+from conftest import make_scenario, plant_acceleration
 
 PAPER_PLANT = [
     "drag.enabled=true", "added_mass.enabled=true", "joint_friction.enabled=true",
