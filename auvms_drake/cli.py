@@ -117,9 +117,16 @@ def cmd_diagram(args) -> int:
     return 0
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """Bad options give one line (and exit status 2), like bad scenario values."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="auvms", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _OneLineParser(prog="auvms", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_OneLineParser)
 
     def scenario_args(p, positional=False):
         if positional:

@@ -97,3 +97,10 @@ def test_run_writes_every_output(tmp_path):
     for block in ("hydrodynamics", "thrusters", "thrust_allocator", "sensors", "auvms_plant", "ocean_current"):
         assert block in dot
     assert load_scenario(str(out / "scenario.yaml")).seed == 3
+
+
+def test_bad_option_is_one_line_with_status_2():
+    result = _auvms("run", "--controller", "pid2")
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "pid2" in lines[0]
