@@ -6,9 +6,9 @@
     tau_ct --> redundancy resolution --> body wrench (thrust allocator), joint torques
 
 Every block is sampled: the Python blocks compute on demand from held states, and the
-controller's outputs are held by the thrust allocator (a discrete system) and a C++
-ZeroOrderHold on the joint torques, so the continuous integrator never calls Python
-controller code between samples.
+plant side holds the controller's outputs in C++ ZeroOrderHolds (body wrench, joint
+torques), so the continuous integrator never calls Python controller code between
+samples.
 
 Diagram `controller` (named after the law):
     input  q_measured (5), v_measured (5)
