@@ -104,3 +104,12 @@ def test_bad_option_is_one_line_with_status_2():
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "pid2" in lines[0]
+
+
+def test_live_meshcat_prints_a_localhost_url(tmp_path):
+    result = _auvms("run", "--controller", "none", "--meshcat", "--no-recording", "--duration", "0.2",
+                    "--out", str(tmp_path / "live"))
+    assert result.returncode == 0, result.stderr
+    url = [line for line in result.stdout.splitlines() if line.startswith("Meshcat: ")]
+    assert url and url[0].startswith("Meshcat: http://localhost:")
+    assert (tmp_path / "live" / "timeseries.npz").is_file()
