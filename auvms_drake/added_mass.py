@@ -45,11 +45,6 @@ def coriolis_added_mass(nu, a):
     return np.array([-a[1] * v * r, a[0] * u * r, (a[1] - a[0]) * u * v])
 
 
-def munk_moment(u_r, v_r, a):
-    """Yaw moment (N m) the water exerts on a body in steady relative flow: -(a22-a11) u v."""
-    return -(a[1] - a[0]) * u_r * v_r
-
-
 def _body_terms(q, v, v_r, body, a, params):
     """(J_b, M_A J_b, b_b) for one body with diagonal added mass a, by its Jacobians."""
     k = {"hull": 0, "link1": 1, "link2": 2}[body]

@@ -102,24 +102,22 @@ def overlay_figures(runs: dict, directory) -> list[pathlib.Path]:
     """Error norm, per-axis error and path of several controllers on one set of axes."""
     d = pathlib.Path(directory)
     written = []
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for name, s in runs.items():
-        ax.plot(s["t"], 1000 * np.linalg.norm(s["ee_desired"] - s["ee"], axis=1), color=COLORS.get(name), label=name)
-    ax.set_yscale("log")
-    ax.set_ylabel("||mu_d - mu|| (mm)")
-    ax.set_xlabel("t (s)")
-    ax.legend()
-    ax.set_title("Norm of task-space error (cf. Fig. 9)")
-    written.append(_save(fig, d / "overlay_error_norm.png"))
-
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for name, s in runs.items():
-        ax.plot(s["t"], np.linalg.norm(s["tau_ct"], axis=1), color=COLORS.get(name), label=name, lw=0.8)
-    ax.set_ylabel("||tau_ct|| (N)")
-    ax.set_xlabel("t (s)")
-    ax.legend()
-    ax.set_title("Norm of control input (cf. Fig. 8)")
-    written.append(_save(fig, d / "overlay_control_input.png"))
+    for value, ylabel, title, filename, log, lw in (
+        (lambda s: 1000 * np.linalg.norm(s["ee_desired"] - s["ee"], axis=1), "||mu_d - mu|| (mm)",
+         "Norm of task-space error (cf. Fig. 9)", "overlay_error_norm.png", True, 1.5),
+        (lambda s: np.linalg.norm(s["tau_ct"], axis=1), "||tau_ct|| (N)",
+         "Norm of control input (cf. Fig. 8)", "overlay_control_input.png", False, 0.8),
+    ):
+        fig, ax = plt.subplots(figsize=(8, 4))
+        for name, s in runs.items():
+            ax.plot(s["t"], value(s), color=COLORS.get(name), label=name, lw=lw)
+        if log:
+            ax.set_yscale("log")
+        ax.set_ylabel(ylabel)
+        ax.set_xlabel("t (s)")
+        ax.legend()
+        ax.set_title(title)
+        written.append(_save(fig, d / filename))
 
     fig, ax = plt.subplots(figsize=(6, 6))
     first = next(iter(runs.values()))

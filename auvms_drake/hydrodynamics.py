@@ -235,19 +235,18 @@ class HullAddedMassFastPath:
         ]
 
 
-def mass_matrix_and_velocity_terms(path: HullAddedMassFastPath, x, vc=(0.0, 0.0)):
-    """(M + K (5 x 5), Cv + b - f (5,)): the full model M v' + h = tau for a fast path."""
-    A00, A01, A11, B0, B1, D, f, Cv, b = path.terms(x, vc)
-    M = np.empty((5, 5))
-    M[0, 0], M[0, 1], M[1, 0], M[1, 1] = A00, A01, A01, A11
-    M[0, 2:] = B0
-    M[1, 2:] = B1
-    M[2:, 0] = B0
-    M[2:, 1] = B1
+def assemble_mass_matrix(A00, A01, A11, B0, B1, D):
+    """The 5 x 5 matrix [[A, B], [B', D]] from the blocks SchurSolver takes."""
     D00, D01, D02, D11, D12, D22 = D
-    M[2:, 2:] = ((D00, D01, D02), (D01, D11, D12), (D02, D12, D22))
-    h = np.array([Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]])
-    return M, h
+    return np.array(
+        [
+            [A00, A01, B0[0], B0[1], B0[2]],
+            [A01, A11, B1[0], B1[1], B1[2]],
+            [B0[0], B1[0], D00, D01, D02],
+            [B0[1], B1[1], D01, D11, D12],
+            [B0[2], B1[2], D02, D12, D22],
+        ]
+    )
 
 
 class Hydrodynamics(LeafSystem):

@@ -56,19 +56,6 @@ class RigidBodyParams:
     Iz1: float = 0.05
     Iz2: float = 0.03
 
-    def scaled(self, factor: float | dict) -> "RigidBodyParams":
-        """Returns parameters with the inertial values (not lengths) multiplied.
-
-        `factor` is one number for every inertial parameter or a dict name -> factor.
-        """
-        names = ("m", "Iz", "m1", "m2", "Iz1", "Iz2")
-        if isinstance(factor, dict):
-            unknown = set(factor) - set(names)
-            if unknown:
-                raise ValueError(f"unknown inertial parameter(s) {sorted(unknown)}")
-            return dataclasses.replace(self, **{k: getattr(self, k) * f for k, f in factor.items()})
-        return dataclasses.replace(self, **{k: getattr(self, k) * factor for k in names})
-
     def lever_arms(self, body: str) -> tuple[float, float, float]:
         """(l0, l1, l2) of a named point: 'hull', 'link1', 'link2' or 'ee'."""
         return {
@@ -88,13 +75,13 @@ def absolute_angles(q):
     return a0, a1, a2
 
 
-def point_position(q, lever, np_=np):
+def point_position(q, lever):
     """World position [x, y] of the point with lever arms `lever` for q of shape (..., 5)."""
     q = np.asarray(q)
     a = absolute_angles(q)
-    px = q[..., 0] + sum(l * np_.cos(ak) for l, ak in zip(lever, a))
-    py = q[..., 1] + sum(l * np_.sin(ak) for l, ak in zip(lever, a))
-    return np.stack([px, py], axis=-1) if np_ is np else np.array([px, py])
+    px = q[..., 0] + sum(l * np.cos(ak) for l, ak in zip(lever, a))
+    py = q[..., 1] + sum(l * np.sin(ak) for l, ak in zip(lever, a))
+    return np.stack([px, py], axis=-1)
 
 
 def forward_kinematics(q, params: RigidBodyParams = RigidBodyParams()):

@@ -13,7 +13,6 @@ Computes task_space.task_terms once per sample (a cache entry) and exposes it:
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
@@ -75,7 +74,3 @@ class NominalTaskModel(LeafSystem):
             output.SetFromVector(get(self._cache.Eval(context)))
 
         return calc
-
-
-def unpack_inertia(flat) -> np.ndarray:
-    return np.asarray(flat).reshape(2, 2)

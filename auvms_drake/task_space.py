@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
-from auvms_drake.drag import SCALAR_OPS, drag_generalized_force
+from auvms_drake.hydrodynamics import HullAddedMassFastPath, SchurSolver, assemble_mass_matrix
 from auvms_drake.joint_friction import friction_torque
-from auvms_drake.kinematics import RigidBodyParams, mass_matrix_and_bias
+from auvms_drake.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig, JointFrictionConfig
 
 INERTIAL = ("m", "Iz", "m1", "m2", "Iz1", "Iz2")
@@ -80,44 +80,24 @@ class NominalModel:
         return cls(p, hull, drag, friction)
 
     def __post_init__(self):
-        from auvms_drake.hydrodynamics import HullAddedMassFastPath
-
         # The plant's hand-expanded hydrodynamics with the nominal values, in still water.
         self._fast = HullAddedMassFastPath(self.drag, self.hull_added, self.params)
 
+    def blocks_and_bias(self, q, v):
+        """((A00, A01, A11, B0, B1, D), h^) at measured q, v: the blocks of M^ as
+        hydrodynamics.SchurSolver takes them, and h^ (list of 5) with friction."""
+        A00, A01, A11, B0, B1, D, f, Cv, b = self._fast.terms(list(q) + list(v), (0.0, 0.0))
+        h = [Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]]
+        if self.friction is not None:
+            fr = self.friction
+            for i in range(2):
+                h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
+        return (A00, A01, A11, B0, B1, D), h
+
     def dynamics(self, q, v):
         """(M^ (5 x 5), h^ (5,)) at measured q, v: M^ v' + h^ = tau."""
-        from auvms_drake.hydrodynamics import mass_matrix_and_velocity_terms
-
-        M, h = mass_matrix_and_velocity_terms(self._fast, list(q) + list(v))
-        if self.friction is not None:
-            fr = self.friction
-            for i in range(2):
-                h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
-        return M, h
-
-    def dynamics_reference(self, q, v):
-        """The same M^, h^ from the general laws (slow; for tests)."""
-        M, h = mass_matrix_and_bias(q, v, self.params)
-        a11, a22, a66 = self.hull_added
-        c, s = math.cos(q[2]), math.sin(q[2])
-        u, w, r = c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]
-        M[0, 0] += a11 * c * c + a22 * s * s
-        M[1, 1] += a11 * s * s + a22 * c * c
-        M[0, 1] += (a11 - a22) * c * s
-        M[1, 0] = M[0, 1]
-        M[2, 2] += a66
-        fb0, fb1 = (a11 - a22) * r * w, (a11 - a22) * r * u
-        h[0] += c * fb0 - s * fb1
-        h[1] += s * fb0 + c * fb1
-        h[2] += (a22 - a11) * u * w
-        if self.drag is not None:
-            h -= np.asarray(drag_generalized_force(list(q), list(v), (0.0, 0.0), self.drag, self.params, SCALAR_OPS))
-        if self.friction is not None:
-            fr = self.friction
-            for i in range(2):
-                h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
-        return M, h
+        blocks, h = self.blocks_and_bias(q, v)
+        return assemble_mass_matrix(*blocks), np.array(h)
 
 
 @dataclasses.dataclass
@@ -156,13 +136,6 @@ def _end_effector_rows(q, v, p: RigidBodyParams):
     return mu, [1.0, 0.0, j2x, j3x, j4x], [0.0, 1.0, j2y, j3y, j4y], jdv
 
 
-def end_effector_kinematics(q, v, p: RigidBodyParams):
-    """(mu, J, Jdot v) of the end effector as arrays (kinematics.py holds the general forms;
-    tests hold them equal)."""
-    mu, j0, j1, jdv = _end_effector_rows(q, v, p)
-    return np.array(mu), np.array([j0, j1]), np.array(jdv)
-
-
 def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0.0, 0.0, 0.0), ki=(0.0, 0.0, 0.0)) -> TaskTerms:
     """Task-space model and the projected posture force at (q, v).
 
@@ -174,17 +147,11 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
     follow the arm. Then Jbar' tau_0 = Lambda J M^-1 tau_0 = Lambda J x_h (as J a_0 = 0).
     Scalar float arithmetic: this runs at every control sample.
     """
-    from auvms_drake.hydrodynamics import SchurSolver
-
     q = [float(x) for x in q]
     v = [float(x) for x in v]
-    A00, A01, A11, B0, B1, D, f, Cv, b = model._fast.terms(q + v, (0.0, 0.0))
-    h = [Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]]
-    if model.friction is not None:
-        fr = model.friction
-        for i in range(2):
-            h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
-    solve = SchurSolver(A00, A01, A11, B0, B1, D)
+    blocks, h = model.blocks_and_bias(q, v)
+    A00, A01, A11, B0, B1, D = blocks
+    solve = SchurSolver(*blocks)
     mu, j0, j1, jdv = _end_effector_rows(q, v, model.params)
 
     def dot(a, c):
@@ -221,11 +188,6 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
         np.array(mu), np.array([dot(j0, v), dot(j1, v)]), np.array([[L00, L01], [L01, L11]]),
         np.array(eta), np.array([j0, j1]), np.array(tau_null),
     )
-
-
-def generalized_force(terms: TaskTerms, F):
-    """tau = J' F + N' tau_0 (5,) for a task-space force F (2,)."""
-    return terms.J.T @ np.asarray(F, dtype=float) + terms.tau_null
 
 
 def body_wrench_and_joint_torques(tau, psi):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from auvms_drake.fuzzy import PEAKS, RULES, infer, infer_scalar, memberships
+from auvms_drake.fuzzy import PEAKS, RULES, infer, infer_scalar, memberships, small_signal_gain
 
 
 def _brute_force(e, de, n=200_001):
@@ -78,3 +78,8 @@ def test_arrays_broadcast_like_scalars():
     out = infer(E, 0.2)
     assert out.shape == (2, 2)
     assert out[1, 0] == infer_scalar(0.9, 0.2)
+
+
+def test_small_signal_gain_is_three_halves():
+    """docs/control.md: the surface is E + dE at the peaks but 1.5x steeper at the origin."""
+    assert small_signal_gain() == pytest.approx(1.5, abs=1e-5)
