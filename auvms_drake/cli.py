@@ -7,6 +7,11 @@
     auvms scenario list
     auvms table2 [--scenario NAME|FILE] [--out DIR]
     auvms diagram [--out DIR] [--scenario NAME|FILE] [--controller ...]
+    auvms sweep [--preset kc|gamma|lambda] [--param KEY=V1,V2,...|KEY=START:STOP:N ...]
+                [--controllers A,B] [--out DIR] [batch options]
+    auvms montecarlo [--runs N] [--controllers A,B,C] [--out DIR] [batch options]
+        batch options: [--scenario ...] [--set ...] [--duration S] [--seed N]
+                       [--workers N] [--scheduler ADDRESS] [--resume] [--retry-failed] [--quiet]
 
 Bad input exits with status 2 and one line naming the key and value; a diverging run exits
 with status 1 and names the time; nothing is written unless the run completes.
@@ -117,6 +122,58 @@ def cmd_diagram(args) -> int:
     return 0
 
 
+def _controllers(text, default) -> list[str]:
+    names = [c.strip() for c in text.split(",")] if text else list(default)
+    for name in names:
+        if name not in CONTROLLERS[:-1]:
+            raise ScenarioError(f"--controllers: unknown controller '{name}'; use {', '.join(CONTROLLERS[:-1])}")
+    if len(set(names)) != len(names):
+        raise ScenarioError(f"--controllers '{text}': a controller is named twice")
+    return names
+
+
+def _run_batch(args, scenario, specs, kind):
+    from auvms_drake.batch import execute
+
+    workers = args.workers if args.workers is not None else scenario.batch.workers
+    scheduler = args.scheduler if args.scheduler is not None else scenario.batch.scheduler
+    try:
+        records = execute(specs, args.out, kind, workers=workers, scheduler=scheduler or None, resume=args.resume,
+                          retry_failed=args.retry_failed, progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"auvms: interrupted; finished runs are in {args.out}/results.jsonl: rerun with --resume", file=sys.stderr)
+        raise SystemExit(130) from None
+    failed = [r for r in records if r["status"] != "ok"]
+    print(f"{kind}: {len(records) - len(failed)} of {len(specs)} runs ok, {len(failed)} failed" + (
+        "".join(f"\n  {r['run_id']}: {r['status']}: {r.get('error', '')}" for r in failed[:10])))
+    return records
+
+
+def cmd_sweep(args) -> int:
+    from auvms_drake.sweep import PRESET_CONTROLLERS, PRESETS, parse_param, sweep_specs, write_summary
+
+    scenario = _resolved_scenario(args)
+    params = (PRESETS[args.preset] if args.preset else []) + list(args.param or [])
+    controllers = _controllers(args.controllers, PRESET_CONTROLLERS if args.preset else ("proposed",))
+    specs = sweep_specs(scenario, params, controllers)
+    records = _run_batch(args, scenario, specs, "sweep")
+    write_summary(records, args.out, [parse_param(p, scenario)[0] for p in params])
+    print(f"table in {args.out}/sweep.md, figures fig_sweep_*.png")
+    return 0
+
+
+def cmd_montecarlo(args) -> int:
+    from auvms_drake.montecarlo import montecarlo_specs, write_summary
+
+    scenario = _resolved_scenario(args)
+    controllers = _controllers(args.controllers, CONTROLLERS[:-1])
+    specs = montecarlo_specs(scenario, controllers, args.runs)
+    records = _run_batch(args, scenario, specs, "montecarlo")
+    write_summary(records, args.out)
+    print(f"summary in {args.out}/montecarlo.md, figures fig_mc_*.png")
+    return 0
+
+
 class _OneLineParser(argparse.ArgumentParser):
     """Bad options give one line (and exit status 2), like bad scenario values."""
 
@@ -162,16 +219,41 @@ def _parser() -> argparse.ArgumentParser:
     diag.add_argument("--controller", default="proposed", choices=CONTROLLERS)
     diag.add_argument("--out", default="diagrams")
     diag.set_defaults(func=cmd_diagram)
+
+    def batch_args(p, default_out):
+        scenario_args(p)
+        p.add_argument("--out", default=default_out, help="output folder (results are appended run by run)")
+        p.add_argument("--duration", type=float, help="simulated seconds per run (overrides the scenario)")
+        p.add_argument("--seed", type=int, help="batch seed (overrides the scenario)")
+        p.add_argument("--workers", type=int, help="local worker processes (default: scenario batch.workers, 0 = every core)")
+        p.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786 (default: local processes)")
+        p.add_argument("--resume", action="store_true", help="continue the batch in --out, skipping finished runs")
+        p.add_argument("--retry-failed", action="store_true", help="with --resume, also rerun runs that failed")
+        p.add_argument("--quiet", action="store_true", help="no progress line")
+
+    sw = sub.add_parser("sweep", help="vary scenario values over a grid (the paper's Figs. 14-16)")
+    batch_args(sw, "out/sweep")
+    sw.add_argument("--preset", choices=("kc", "gamma", "lambda"), help="one of the paper's three sweeps")
+    sw.add_argument("--param", action="append", metavar="KEY=VALUES", help="KEY=V1,V2,... or KEY=START:STOP:N (repeatable: a grid)")
+    sw.add_argument("--controllers", help="comma-separated (default: nl-pid,proposed with --preset, else proposed)")
+    sw.set_defaults(func=cmd_sweep)
+
+    mc = sub.add_parser("montecarlo", help="randomized conditions from the scenario's montecarlo branch, every controller")
+    batch_args(mc, "out/montecarlo")
+    mc.add_argument("--runs", type=int, help="random draws (default: scenario montecarlo.runs)")
+    mc.add_argument("--controllers", help="comma-separated (default: proposed,nl-pid,l-pid)")
+    mc.set_defaults(func=cmd_montecarlo)
     return parser
 
 
 def main(argv=None) -> int:
+    from auvms_drake.batch import BatchError
     from auvms_drake.simulate import SimulationDiverged
 
     args = _parser().parse_args(argv)
     try:
         return args.func(args)
-    except ScenarioError as e:
+    except (ScenarioError, BatchError) as e:
         print(f"auvms: error: {e}", file=sys.stderr)
         return 2
     except SimulationDiverged as e:

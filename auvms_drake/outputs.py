@@ -40,6 +40,29 @@ def atomic_directory(target):
         shutil.rmtree(old, ignore_errors=True)
 
 
+def write_atomically(path, write, binary=False) -> pathlib.Path:
+    """Calls write(file) on a temporary file beside `path`, then renames it into place:
+    a reader sees the old file or the whole new one, never half of it."""
+    path = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"newline": ""})) as f:
+            write(f)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
 def write_json(path, data):
     pathlib.Path(path).write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
 

@@ -306,6 +306,65 @@ class ControllerConfig:
     trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
 
 
+# ---------------------------------------------------------------- batches
+@dc.dataclass
+class Uniform:
+    """Uniform on [low, high] (low == high fixes the value)."""
+
+    low: float = 0.0
+    high: float = 1.0
+
+
+@dc.dataclass
+class Normal:
+    """Gaussian N(mean, std^2), truncated to [low, high] by redrawing."""
+
+    mean: float = 0.0
+    std: float = 1.0
+    low: float = -math.inf
+    high: float = math.inf
+
+
+Distribution = typing.Union[Uniform, Normal]
+
+
+@dc.dataclass
+class MonteCarloConfig:
+    """What `auvms montecarlo` randomizes, one independent draw per run (docs/batch.md).
+
+    Draw i of a batch with seed s comes from numpy's generator seeded [s, i]; every
+    controller gets the same draws, so their comparison is paired. OPEN choices:
+    - uncertainty_factor: each of the controller model's parameters
+      (task_space.UNCERTAIN_PARAMETERS) gets its own factor; U(0.7, 1.3) brackets the
+      paper's uniform 0.8 by model errors of either sign.
+    - current_speed (m/s) and current_direction_deg (from the world x axis): U(0, 0.4)
+      covers the paper's 0.22 m/s; a Gauss-Markov scenario keeps its type and gets its mean
+      velocity drawn.
+    - disturbance_scale multiplies the disturbance's constant vector d.
+    - randomize_seed draws a new seed per run (sensor noise, Gauss-Markov current, the
+      estimator's initial value).
+    """
+
+    runs: int = 100
+    uncertainty_factor: Distribution = dc.field(default_factory=lambda: Uniform(0.7, 1.3))
+    current_speed: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 0.4))
+    current_direction_deg: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 360.0))
+    disturbance_scale: Distribution = dc.field(default_factory=lambda: Uniform(0.5, 1.5))
+    randomize_seed: bool = True
+
+
+@dc.dataclass
+class BatchConfig:
+    """Where a sweep or Monte Carlo batch runs (the command line overrides both).
+
+    workers: local processes, 0 = one per core. scheduler: a Dask distributed scheduler
+    address ("tcp://host:8786"); empty runs on the local process pool.
+    """
+
+    workers: int = 0
+    scheduler: str = ""
+
+
 def _default_simulator_config():
     # OPEN: third-order Runge-Kutta at a fixed 10 ms step, the control and log period
     # (the controller forces a step boundary there anyway). Measured by
@@ -343,3 +402,5 @@ class Scenario:
     open_loop: OpenLoopCommand = dc.field(default_factory=OpenLoopCommand)
     controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
     simulator: SimulatorConfig = dc.field(default_factory=_default_simulator_config)
+    montecarlo: MonteCarloConfig = dc.field(default_factory=MonteCarloConfig)
+    batch: BatchConfig = dc.field(default_factory=BatchConfig)

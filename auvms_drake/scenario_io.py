@@ -149,6 +149,13 @@ def load_scenario(name_or_path: str) -> Scenario:
     return scenario
 
 
+def scenario_from_yaml(text: str, source: str = "scenario") -> Scenario:
+    """A scenario from YAML text (as written by dump_scenario), validated."""
+    scenario = _load_text(text, Scenario(), source)
+    validate(scenario)
+    return scenario
+
+
 def _tag_for(scenario: Scenario, parts: list[str]) -> list[str]:
     """YAML tags to write before each path element that crosses a tagged union."""
     tags, node, schema = [], scenario, Scenario
@@ -212,14 +219,14 @@ _NONNEGATIVE = (
     "thrusters.time_constant", "joint_motors.time_constant", "current.stddev",
     "current.max_deviation", "disturbance.frequency_hz", "seed", "controller.Kc", "controller.Lambda",
     "controller.Gamma", "controller.fuzzy", "controller.lpid", "controller.nlpid", "controller.null_space",
-    "controller.estimator.initial_range", "controller.estimator.s_coupling",
+    "controller.estimator.initial_range", "controller.estimator.s_coupling", "batch.workers",
 )
 _POSITIVE = (
     "duration", "control_period", "log_period", "current.time_constant", "current.sample_period",
     "thrusters.max_thrust", "joint_motors.max_torque", "joint_friction.smoothing_velocity",
     "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy", "controller.uncertainty",
 )
-_MAY_BE_INFINITE = ("current.max_deviation",)
+_MAY_BE_INFINITE = ("current.max_deviation", "montecarlo.")
 _SCHEMES = (
     "runge_kutta2", "runge_kutta3", "runge_kutta5", "radau1", "radau3", "implicit_euler",
     "semi_explicit_euler", "explicit_euler", "bogacki_shampine3", "velocity_implicit_euler",
@@ -281,5 +288,30 @@ def validate(scenario: Scenario) -> None:
             f"scenario key 'simulator.integration_scheme' = '{scenario.simulator.integration_scheme}': "
             f"use one of {', '.join(_SCHEMES)}"
         )
+    _validate_montecarlo(scenario.montecarlo)
     if scenario.log_period > scenario.duration:
         raise ScenarioError(f"scenario key 'log_period' = {scenario.log_period}: longer than duration {scenario.duration}")
+
+
+# Lower bounds a drawn value must respect (a model factor or a speed cannot be negative).
+_DRAW_LOWER = {"uncertainty_factor": 0.0, "current_speed": 0.0, "disturbance_scale": 0.0}
+
+
+def _validate_montecarlo(mc) -> None:
+    if mc.runs < 1:
+        raise ScenarioError(f"scenario key 'montecarlo.runs' = {mc.runs}: must be >= 1")
+    for name in ("uncertainty_factor", "current_speed", "current_direction_deg", "disturbance_scale"):
+        dist = getattr(mc, name)
+        key = f"montecarlo.{name}"
+        if dist.low > dist.high:
+            raise ScenarioError(f"scenario key '{key}.low' = {dist.low}: above {key}.high = {dist.high}")
+        if hasattr(dist, "std"):
+            if not dist.std >= 0:
+                raise ScenarioError(f"scenario key '{key}.std' = {dist.std}: must be >= 0")
+            if not dist.low - 3 * dist.std <= dist.mean <= dist.high + 3 * dist.std:
+                raise ScenarioError(f"scenario key '{key}.mean' = {dist.mean}: more than 3 std outside [low, high]")
+        lower = _DRAW_LOWER.get(name)
+        if lower is not None and not dist.low >= lower and not (hasattr(dist, "std") and dist.std == 0 and dist.mean >= lower):
+            raise ScenarioError(f"scenario key '{key}.low' = {dist.low}: must be >= {lower:g} (a {name} below it is not physical)")
+        if name == "uncertainty_factor" and not (dist.high > 0):
+            raise ScenarioError(f"scenario key '{key}.high' = {dist.high}: must be > 0")

@@ -146,6 +146,8 @@ def advance(sim: BuiltSimulation, duration: float) -> float:
     except RuntimeError as e:
         t = simulator.get_context().get_time()
         reason = " ".join(str(e).split())
+        if 'failed with message: "' in reason:  # Drake's wrapper around the monitor's own words
+            reason = reason.split('failed with message: "', 1)[1].rstrip('"')
         raise SimulationDiverged(f"simulation diverged at t = {t:.3f} s ({reason[:200]})") from None
     return time.perf_counter() - start
 

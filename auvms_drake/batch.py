@@ -1,0 +1,269 @@
+"""Batches of independent runs: a local process pool or a Dask cluster, nothing lost.
+
+A batch is a list of `RunSpec`s. Each holds a fully resolved scenario as YAML text, so it
+pickles to any worker, which builds its own Drake diagram (`run_one`). The parent alone
+writes the output folder:
+
+    OUT/batch.json       the batch's manifest (run ids, controllers, labels, scenario hashes)
+    OUT/results.jsonl    one JSON record per finished run, appended and fsync'ed as each
+                         run ends; a run that diverges or raises is recorded with its error
+    OUT/runs/ID.npz      the run's task-error norm ||mu_d - mu|| over time (written before
+                         its record, so a record always has its series)
+
+`execute(..., resume=True)` reads results.jsonl, skips every run already recorded (a torn
+last line from a kill is dropped) and runs the rest; `retry_failed=True` also reruns the
+recorded failures. A run's result depends on its spec alone, so the same batch gives the
+same records whatever the number of workers or the order they finish in.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import hashlib
+import json
+import multiprocessing
+import os
+import pathlib
+import time
+import traceback
+
+import numpy as np
+
+from auvms_drake.progress import Progress
+
+RESULTS = "results.jsonl"
+MANIFEST = "batch.json"
+# The error-norm series kept per run: every 10th logged sample (0.1 s at the default
+# 100 Hz log), enough for the sweep figures and small enough for 1000-run batches.
+SERIES_DECIMATION = 10
+
+
+class BatchError(ValueError):
+    """A batch that cannot start (bad folder, mismatched resume); one-line message."""
+
+
+@dataclasses.dataclass(frozen=True)
+class RunSpec:
+    run_id: str  # unique in the batch; also the file name under runs/
+    controller: str
+    scenario_yaml: str  # the resolved scenario (scenario_io.dump_scenario)
+    labels: dict = dataclasses.field(default_factory=dict)  # what this run varies
+
+    def manifest_entry(self) -> dict:
+        digest = hashlib.sha256(self.scenario_yaml.encode()).hexdigest()[:16]
+        return {"run_id": self.run_id, "controller": self.controller, "labels": self.labels, "scenario_sha": digest}
+
+
+def error_norm_metrics(series, after: float = 0.0) -> dict:
+    """max, RMS and L2 of ||e|| = ||mu_d - mu|| (the quantity of the paper's Figs. 9, 14-16)."""
+    keep = series["t"] >= after
+    t = series["t"][keep]
+    e = np.linalg.norm(series["ee_desired"][keep] - series["ee"][keep], axis=1)
+    return {"max_error": float(e.max()), "rms": float(np.sqrt(np.mean(e * e))), "l2": float(np.sqrt(np.trapezoid(e * e, t)))}
+
+
+def _one_line(e: BaseException) -> str:
+    text = " ".join(str(e).split()) or type(e).__name__
+    return text[:300]
+
+
+def run_one(spec: RunSpec) -> dict:
+    """Runs one spec (in a worker process); returns its record, never raises."""
+    from auvms_drake.runner import simulate_run
+    from auvms_drake.scenario_io import scenario_from_yaml
+    from auvms_drake.simulate import SimulationDiverged
+
+    record = {"run_id": spec.run_id, "controller": spec.controller, "labels": spec.labels}
+    start = time.perf_counter()
+    try:
+        scenario = scenario_from_yaml(spec.scenario_yaml)
+        record["seed"] = scenario.seed
+        _, series, metrics = simulate_run(scenario, spec.controller)
+        summary = {k: metrics[k] for k in ("wall_time_s", "max_abs_thrust", "saturated_fraction")}
+        if spec.controller != "none":
+            summary["tracking"] = metrics["tracking"]
+            summary["tracking_after_5s"] = metrics.get("tracking_after_5s")
+            summary["norm"] = error_norm_metrics(series)
+            summary["norm_after_5s"] = error_norm_metrics(series, 5.0) if series["t"][-1] >= 5.0 else None
+            t = series["t"][::SERIES_DECIMATION]
+            e = np.linalg.norm(series["ee_desired"] - series["ee"], axis=1)[::SERIES_DECIMATION]
+            record["_series"] = {"t": t, "error_norm": e}
+        record.update(status="ok", metrics=summary)
+    except SimulationDiverged as e:
+        record.update(status="diverged", error=_one_line(e))
+    except Exception as e:  # a batch must survive any one run: record it and go on
+        record.update(status="failed", error=f"{type(e).__name__}: {_one_line(e)}")
+        record["traceback"] = traceback.format_exc(limit=4)
+    record["run_wall_s"] = time.perf_counter() - start
+    return record
+
+
+def _failed(spec: RunSpec, message: str) -> dict:
+    return {"run_id": spec.run_id, "controller": spec.controller, "labels": spec.labels, "status": "failed", "error": message}
+
+
+# ---------------------------------------------------------------- the results file
+def read_results(path) -> dict[str, dict]:
+    """run_id -> record from a results file; a torn last line (a kill mid-write) is skipped."""
+    path = pathlib.Path(path)
+    records = {}
+    if not path.exists():
+        return records
+    for line in path.read_text().splitlines():
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        records[record["run_id"]] = record  # a retried run's later record wins
+    return records
+
+
+class ResultsWriter:
+    """Appends records to results.jsonl and their series to runs/, each durable at once."""
+
+    def __init__(self, directory):
+        self.directory = pathlib.Path(directory)
+        self.path = self.directory / RESULTS
+        (self.directory / "runs").mkdir(parents=True, exist_ok=True)
+        self._drop_torn_tail()
+        self._file = open(self.path, "a")
+
+    def _drop_torn_tail(self):
+        if not self.path.exists():
+            return
+        data = self.path.read_bytes()
+        if data and not data.endswith(b"\n"):
+            with open(self.path, "r+b") as f:
+                f.truncate(data.rfind(b"\n") + 1)
+
+    def append(self, record: dict):
+        series = record.pop("_series", None)
+        if series is not None:
+            target = self.directory / "runs" / f"{record['run_id']}.npz"
+            tmp = target.with_name(f".{target.stem}.tmp.npz")
+            np.savez(tmp, **series)
+            os.replace(tmp, target)
+        self._file.write(json.dumps(record, sort_keys=True) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+    def close(self):
+        self._file.close()
+
+
+def load_series(directory, run_id) -> dict | None:
+    path = pathlib.Path(directory) / "runs" / f"{run_id}.npz"
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        return {k: data[k] for k in data.files}
+
+
+# ---------------------------------------------------------------- dispatch
+def default_workers() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def _local(specs, workers):
+    """Yields records from a pool of `workers` spawned processes.
+
+    At most `workers` runs are in flight, so if a worker process dies (a crash, the OOM
+    killer) only those runs are recorded as failed; the pool is then restarted.
+    """
+    context = multiprocessing.get_context("spawn")  # no fork of a parent holding Drake or threads
+    queue = list(reversed(specs))
+    while queue:
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            inflight = {}
+            broken = False
+            while queue or inflight:
+                while queue and len(inflight) < workers and not broken:
+                    spec = queue.pop()
+                    inflight[pool.submit(run_one, spec)] = spec
+                if not inflight:
+                    break
+                done, _ = cf.wait(inflight, return_when=cf.FIRST_COMPLETED)
+                for future in done:
+                    spec = inflight.pop(future)
+                    try:
+                        yield future.result()
+                    except cf.process.BrokenProcessPool:
+                        broken = True
+                        yield _failed(spec, "worker process died (crashed or was killed) during this run")
+                if broken and not inflight:
+                    break
+
+
+def _dask(specs, scheduler):
+    """Yields records from a Dask distributed cluster (address or Cluster object)."""
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise BatchError("--scheduler needs Dask: pip install 'auvms-drake[dask]'") from None
+    try:
+        client = Client(scheduler, timeout="20s")
+    except (OSError, TimeoutError) as e:
+        raise BatchError(f"cannot reach the Dask scheduler at {scheduler}: {_one_line(e)}") from None
+    with client:
+        futures = {client.submit(run_one, spec, pure=False): spec for spec in specs}
+        for future in as_completed(futures):
+            spec = futures[future]
+            try:
+                yield future.result()
+            except Exception as e:  # KilledWorker, lost connection: recorded, the batch goes on
+                yield _failed(spec, f"dask: {type(e).__name__}: {_one_line(e)}")
+
+
+# ---------------------------------------------------------------- the batch
+def _check_folder(out: pathlib.Path, manifest: dict, resume: bool) -> dict[str, dict]:
+    existing = read_results(out / RESULTS)
+    manifest_path = out / MANIFEST
+    if not resume:
+        if existing or manifest_path.exists():
+            raise BatchError(f"{out} already holds a batch ({len(existing)} runs recorded): pass --resume to continue it, or use another --out")
+        return {}
+    if manifest_path.exists():
+        old = json.loads(manifest_path.read_text())
+        if old.get("runs") != manifest["runs"]:
+            old_ids = {r["run_id"]: r for r in old.get("runs", [])}
+            for entry in manifest["runs"]:
+                if old_ids.get(entry["run_id"]) != entry:
+                    raise BatchError(f"--resume: run '{entry['run_id']}' differs from the batch in {out} (same command and scenario needed)")
+            raise BatchError(f"--resume: the batch in {out} has other runs than this command")
+    return existing
+
+
+def execute(specs, out, kind: str, workers: int = 0, scheduler=None, resume: bool = False,
+            retry_failed: bool = False, progress: bool = True) -> list[dict]:
+    """Runs every spec not already recorded in OUT; returns all records in spec order."""
+    ids = [s.run_id for s in specs]
+    if len(set(ids)) != len(ids):
+        raise BatchError("run ids in a batch must be unique")
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    manifest = {"kind": kind, "runs": [s.manifest_entry() for s in specs]}
+    existing = _check_folder(out, manifest, resume)
+    tmp = out / f".{MANIFEST}.tmp"
+    tmp.write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+    os.replace(tmp, out / MANIFEST)
+
+    def finished(spec):
+        record = existing.get(spec.run_id)
+        return record is not None and (record["status"] == "ok" or not retry_failed)
+
+    todo = [s for s in specs if not finished(s)]
+    workers = workers or default_workers()
+    bar = Progress(kind, total=len(specs), already=len(specs) - len(todo),
+                   failed=sum(1 for s in specs if finished(s) and existing[s.run_id]["status"] != "ok"), enabled=progress)
+    writer = ResultsWriter(out)
+    try:
+        records = _dask(todo, scheduler) if scheduler else _local(todo, min(workers, max(1, len(todo))))
+        for record in records:
+            writer.append(record)
+            bar.update(record["status"] == "ok")
+    finally:
+        writer.close()
+        bar.close()
+    final = read_results(out / RESULTS)
+    return [final[i] for i in ids if i in final]

@@ -1,0 +1,241 @@
+"""`auvms montecarlo`: N randomized conditions, each run by every controller (paired).
+
+The distributions are the scenario's `montecarlo` branch (scenario.MonteCarloConfig). Draw
+i uses numpy's generator seeded [scenario.seed, 7, i] (7 names this stream), in a fixed
+order: one model factor per uncertain parameter (task_space.UNCERTAIN_PARAMETERS), current
+speed, current direction, disturbance scale, run seed. So draw i is the same whatever the
+batch size, the number of workers or the controllers, and a longer batch extends a shorter
+one.
+
+Summary per controller and metric: mean, std, 95 % confidence interval of the mean
+(Student t); per pair of controllers the paired difference over the same draws and the
+share of draws each wins; plots of the distributions.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import pathlib
+
+import numpy as np
+
+from auvms_drake.batch import RunSpec, load_series
+from auvms_drake.outputs import write_atomically
+from auvms_drake.scenario import ConstantCurrent, Scenario
+from auvms_drake.scenario_io import ScenarioError, dump_scenario, validate
+from auvms_drake.statistics import paired, summarize
+from auvms_drake.task_space import UNCERTAIN_PARAMETERS
+
+STREAM = 7
+# (label, metrics group, axis or None, metric): what the summary reports.
+METRICS = (
+    ("x ME", "tracking", "x", "max_error"),
+    ("x RMS", "tracking", "x", "rms"),
+    ("x L2", "tracking", "x", "l2"),
+    ("y ME", "tracking", "y", "max_error"),
+    ("y RMS", "tracking", "y", "rms"),
+    ("y L2", "tracking", "y", "l2"),
+    ("||e|| RMS", "norm", None, "rms"),
+    ("||e|| max, t>=5s", "norm_after_5s", None, "max_error"),
+    ("||e|| RMS, t>=5s", "norm_after_5s", None, "rms"),
+)
+
+
+def _sample(dist, rng) -> float:
+    if hasattr(dist, "std"):  # Normal, truncated to [low, high] by redrawing
+        for _ in range(10000):
+            x = rng.normal(dist.mean, dist.std)
+            if dist.low <= x <= dist.high:
+                return float(x)
+        raise ScenarioError(f"montecarlo: N({dist.mean}, {dist.std}) almost never falls in [{dist.low}, {dist.high}]")
+    return float(rng.uniform(dist.low, dist.high)) if dist.high > dist.low else float(dist.low)
+
+
+def draw(scenario: Scenario, index: int) -> dict:
+    """The random conditions of draw `index` (a plain dict: it goes into the records)."""
+    mc = scenario.montecarlo
+    rng = np.random.default_rng([scenario.seed, STREAM, index])
+    factors = {name: _sample(mc.uncertainty_factor, rng) for name in UNCERTAIN_PARAMETERS}
+    speed = _sample(mc.current_speed, rng)
+    direction = _sample(mc.current_direction_deg, rng)
+    scale = _sample(mc.disturbance_scale, rng)
+    seed = int(rng.integers(0, 2**31 - 1)) if mc.randomize_seed else scenario.seed
+    return {"draw": index, "uncertainty_factors": factors, "current_speed": speed, "current_direction_deg": direction,
+            "disturbance_scale": scale, "seed": seed}
+
+
+def apply_draw(scenario: Scenario, d: dict) -> Scenario:
+    """The scenario with draw d's conditions; everything else as given."""
+    s = copy.deepcopy(scenario)
+    s.controller.uncertainty_factors = dict(d["uncertainty_factors"])
+    angle = math.radians(d["current_direction_deg"])
+    velocity = [d["current_speed"] * math.cos(angle), d["current_speed"] * math.sin(angle)]
+    if isinstance(s.current, ConstantCurrent):
+        s.current.velocity_W = velocity
+    else:  # Gauss-Markov: keep its dynamics, draw its mean
+        s.current.mean_W = velocity
+    s.disturbance.constant = [d["disturbance_scale"] * c for c in s.disturbance.constant]
+    s.seed = d["seed"]
+    validate(s)
+    return s
+
+
+def montecarlo_specs(scenario: Scenario, controllers, runs: int | None = None) -> list[RunSpec]:
+    runs = scenario.montecarlo.runs if runs is None else runs
+    if runs < 1:
+        raise ScenarioError(f"--runs {runs}: must be >= 1")
+    specs = []
+    for i in range(runs):
+        d = draw(scenario, i)
+        text = dump_scenario(apply_draw(scenario, d))
+        labels = {k: v for k, v in d.items() if k != "uncertainty_factors"}
+        labels["uncertainty_factor_mean"] = float(np.mean(list(d["uncertainty_factors"].values())))
+        for controller in controllers:
+            specs.append(RunSpec(f"d{i:04d}-{controller}", controller, text, labels))
+    return specs
+
+
+# ---------------------------------------------------------------- summary
+def _value(record, group, axis, metric) -> float:
+    g = ((record.get("metrics") or {}).get(group)) or {}
+    if axis is not None:
+        g = g.get(axis) or {}
+    return float(g.get(metric, math.nan))
+
+
+def _by_draw(records, controller, group, axis, metric, draws) -> np.ndarray:
+    values = {r["labels"]["draw"]: _value(r, group, axis, metric) for r in records
+              if r["controller"] == controller and r["status"] == "ok"}
+    return np.array([values.get(d, math.nan) for d in draws])
+
+
+def summary(records) -> dict:
+    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    draws = sorted({r["labels"]["draw"] for r in records})
+    out = {"runs": len(records), "draws": len(draws), "controllers": {}, "paired": {}}
+    for c in controllers:
+        mine = [r for r in records if r["controller"] == c]
+        out["controllers"][c] = {
+            "ok": sum(r["status"] == "ok" for r in mine),
+            "failed": [{"run_id": r["run_id"], "status": r["status"], "error": r.get("error", "")} for r in mine if r["status"] != "ok"],
+            "metrics": {label: summarize(_by_draw(records, c, g, a, m, draws)) for label, g, a, m in METRICS},
+        }
+    for i, a in enumerate(controllers):
+        for b in controllers[i + 1:]:
+            out["paired"][f"{a} - {b}"] = {
+                label: paired(_by_draw(records, a, g, ax, m, draws), _by_draw(records, b, g, ax, m, draws))
+                for label, g, ax, m in METRICS
+            }
+    return out
+
+
+def _fmt(s: dict) -> str:
+    if not s.get("n"):
+        return "-"
+    if "std" not in s:
+        return f"{1000 * s['mean']:.3f}"
+    return f"{1000 * s['mean']:.3f} ± {1000 * s['std']:.3f} [{1000 * s['ci_low']:.3f}, {1000 * s['ci_high']:.3f}]"
+
+
+def write_summary(records, out) -> list[pathlib.Path]:
+    """montecarlo.json, .md, .csv and the figures, each written atomically."""
+    out = pathlib.Path(out)
+    stats = summary(records)
+    written = [write_atomically(out / "montecarlo.json", lambda f: json.dump(stats, f, indent=1))]
+    lines = [
+        f"# Monte Carlo: {stats['draws']} random conditions x {len(stats['controllers'])} controllers",
+        "",
+        "Task-space error in mm: mean ± std [95 % confidence interval of the mean].",
+        "",
+        "| controller | ok | " + " | ".join(label for label, *_ in METRICS) + " |",
+        "|---|---|" + "---|" * len(METRICS),
+    ]
+    for c, s in stats["controllers"].items():
+        lines.append(f"| {c} | {s['ok']} | " + " | ".join(_fmt(s["metrics"][label]) for label, *_ in METRICS) + " |")
+    lines += ["", "Paired differences A - B over the same draws (mm; negative: A has less error), and the share of draws A wins:", "",
+              "| A - B | " + " | ".join(label for label, *_ in METRICS) + " |", "|---|" + "---|" * len(METRICS)]
+    for pair, per_metric in stats["paired"].items():
+        cells = [f"{_fmt(per_metric[label])}; A wins {100 * per_metric[label].get('fraction_a_lower', math.nan):.0f} %" for label, *_ in METRICS]
+        lines.append(f"| {pair} | " + " | ".join(cells) + " |")
+    failed = [f for s in stats["controllers"].values() for f in s["failed"]]
+    if failed:
+        lines += ["", "Runs that did not finish:", ""] + [f"- {f['run_id']}: {f['status']}: {f['error']}" for f in failed]
+    written.append(write_atomically(out / "montecarlo.md", lambda f: f.write("\n".join(lines) + "\n")))
+
+    label_keys = ["draw", "seed", "current_speed", "current_direction_deg", "disturbance_scale", "uncertainty_factor_mean"]
+
+    def csv_text(f):
+        w = csv.writer(f)
+        w.writerow(["run_id", "controller", "status", *label_keys, *(label for label, *_ in METRICS), "error"])
+        for r in records:
+            w.writerow([r["run_id"], r["controller"], r["status"], *(r["labels"].get(k) for k in label_keys),
+                        *(f"{_value(r, g, a, m):.6g}" for _, g, a, m in METRICS), r.get("error", "")])
+
+    written.append(write_atomically(out / "montecarlo.csv", csv_text))
+    written += figures(records, out)
+    return written
+
+
+def figures(records, out) -> list[pathlib.Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from auvms_drake.sweep import _save
+
+    out = pathlib.Path(out)
+    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    draws = sorted({r["labels"]["draw"] for r in records})
+    shown = [m for m in METRICS if m[0] in ("x ME", "y ME", "x RMS", "y RMS", "||e|| RMS, t>=5s", "||e|| max, t>=5s")]
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    jitter = np.random.default_rng(0).uniform(-0.12, 0.12, len(draws))  # display only
+    for ax, (label, g, a, m) in zip(axes.flat, shown):
+        data = [1000 * _by_draw(records, c, g, a, m, draws) for c in controllers]
+        ax.boxplot([d[np.isfinite(d)] for d in data], showfliers=False)
+        ax.set_xticks(range(1, len(controllers) + 1), controllers)
+        for k, d in enumerate(data):
+            ax.plot(k + 1 + jitter, d, ".", ms=3, alpha=0.5)
+        ax.set_title(label)
+        ax.set_ylabel("mm")
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle(f"Task-space error over {len(draws)} random conditions (boxes: quartiles; dots: runs)")
+    fig.tight_layout()
+    paths = [_save(fig, out / "fig_mc_distributions.png")]
+
+    pairs = [(a, b) for i, a in enumerate(controllers) for b in controllers[i + 1:]]
+    if pairs:
+        fig, axes = plt.subplots(1, len(pairs), figsize=(4.5 * len(pairs), 3.6), squeeze=False)
+        for ax, (a, b) in zip(axes[0], pairs):
+            for label, g, ax_, m in (("||e|| RMS, t>=5s", "norm_after_5s", None, "rms"), ("x ME", "tracking", "x", "max_error")):
+                d = 1000 * (_by_draw(records, a, g, ax_, m, draws) - _by_draw(records, b, g, ax_, m, draws))
+                ax.hist(d[np.isfinite(d)], bins=25, alpha=0.6, label=label)
+            ax.axvline(0, color="k", lw=0.8)
+            ax.set_title(f"{a} - {b}")
+            ax.set_xlabel("paired difference (mm); < 0: first is better")
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        paths.append(_save(fig, out / "fig_mc_paired.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for c in controllers:
+        curves = [load_series(out, r["run_id"]) for r in records if r["controller"] == c and r["status"] == "ok"]
+        curves = [s for s in curves if s is not None]
+        if not curves:
+            continue
+        n = min(len(s["t"]) for s in curves)
+        stack = np.array([s["error_norm"][:n] for s in curves]) * 1000
+        t = curves[0]["t"][:n]
+        line, = ax.semilogy(t, np.median(stack, axis=0), label=f"{c} (median)")
+        ax.fill_between(t, np.percentile(stack, 5, axis=0), np.percentile(stack, 95, axis=0), color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("||mu_d - mu|| (mm, log)")
+    ax.set_title("Task-space error norm: median and 5-95 % band over the draws")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    paths.append(_save(fig, out / "fig_mc_error_norm.png"))
+    return paths

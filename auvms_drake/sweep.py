@@ -1,0 +1,239 @@
+"""`auvms sweep`: runs over a grid of scenario values, and the paper's Figs. 14-16.
+
+A parameter is `KEY=V1,V2,...` (YAML values; `[1, 2]` lists allowed) or `KEY=START:STOP:N`
+(N values, evenly spaced). A scalar given for a list-valued key fills every entry
+(`controller.Kc=5` sets Kc = [5, 5], both task axes). Several parameters make a grid. Each
+grid point runs once per controller on the same scenario and seed.
+
+Presets reproduce the paper's sweeps (PAPER.md section 6), NL-PID against the proposed
+controller as in the paper's figures:
+    kc      controller.Kc = 5 ... 50            (Fig. 14)
+    gamma   controller.Gamma = 2 ... 7          (Fig. 15)
+    lambda  controller.Lambda = 1 ... 5         (Fig. 16: the paper's 2 - 3.5 and beyond)
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+import pathlib
+
+import numpy as np
+from pydrake.common.yaml import yaml_load_data
+
+from auvms_drake.batch import RunSpec, load_series
+from auvms_drake.outputs import write_atomically
+from auvms_drake.scenario import Scenario
+from auvms_drake.scenario_io import ScenarioError, apply_overrides, dump_scenario
+
+PRESETS = {
+    "kc": ["controller.Kc=5,10,20,30,40,50"],
+    "gamma": ["controller.Gamma=2,3,4,5,6,7"],
+    "lambda": ["controller.Lambda=1,1.5,2,2.5,3,3.5,4,5"],
+}
+PRESET_CONTROLLERS = ("nl-pid", "proposed")
+METRICS = ("max_error", "rms", "l2")
+
+
+def _split_top_level(text: str) -> list[str]:
+    """Splits on commas outside brackets and braces."""
+    items, depth, current = [], 0, ""
+    for ch in text:
+        depth += ch in "[{"
+        depth -= ch in "]}"
+        if ch == "," and depth == 0:
+            items.append(current)
+            current = ""
+        else:
+            current += ch
+    items.append(current)
+    return [i.strip() for i in items]
+
+
+def _current_value(scenario: Scenario, key: str):
+    node = scenario
+    for part in key.split("."):
+        if not hasattr(node, part):
+            raise ScenarioError(f"--param '{key}': unknown scenario key")
+        node = getattr(node, part)
+    return node
+
+
+def parse_param(text: str, scenario: Scenario) -> tuple[str, list]:
+    """('controller.Kc', [[5, 5], [10, 10], ...]) from 'controller.Kc=5,10'."""
+    if "=" not in text:
+        raise ScenarioError(f"--param '{text}': expected KEY=V1,V2,... or KEY=START:STOP:N")
+    key, spec = (s.strip() for s in text.split("=", 1))
+    current = _current_value(scenario, key)
+    if spec.count(":") == 2 and "[" not in spec:
+        try:
+            start, stop, n = spec.split(":")
+            values = [float(v) for v in np.linspace(float(start), float(stop), int(n))]
+        except ValueError:
+            raise ScenarioError(f"--param '{text}': START:STOP:N needs two numbers and a count") from None
+    else:
+        try:
+            values = [yaml_load_data(data=f"v: {item}")["v"] for item in _split_top_level(spec)]
+        except Exception:
+            raise ScenarioError(f"--param '{text}': values must be YAML scalars or [lists]") from None
+    if not values or any(v is None for v in values):
+        raise ScenarioError(f"--param '{text}': empty value")
+    if isinstance(current, list):
+        values = [[v] * len(current) if not isinstance(v, list) else v for v in values]
+    return key, values
+
+
+def _yaml(value) -> str:
+    return json.dumps(value)  # JSON is YAML for numbers, strings and lists
+
+
+def _label_value(value):
+    """The value that names a grid point in tables and legends: a list whose entries are
+    all equal is shown as that number."""
+    if isinstance(value, list) and value and all(v == value[0] for v in value):
+        return value[0]
+    return value
+
+
+def sweep_specs(scenario: Scenario, params: list[str], controllers) -> list[RunSpec]:
+    """One spec per (grid point, controller); invalid values fail here, naming the key."""
+    parsed = [parse_param(p, scenario) for p in params]
+    if not parsed:
+        raise ScenarioError("sweep needs at least one --param or a --preset")
+    specs = []
+    for index, combo in enumerate(itertools.product(*(values for _, values in parsed))):
+        overrides = [f"{key}={_yaml(value)}" for (key, _), value in zip(parsed, combo)]
+        resolved = apply_overrides(scenario, overrides)
+        text = dump_scenario(resolved)
+        labels = {key: _label_value(value) for (key, _), value in zip(parsed, combo)}
+        for controller in controllers:
+            specs.append(RunSpec(f"p{index:03d}-{controller}", controller, text, labels))
+    return specs
+
+
+# ---------------------------------------------------------------- summary
+def _metric(record, group, metric):
+    m = record.get("metrics") or {}
+    g = m.get(group) or {}
+    return g.get(metric, float("nan"))
+
+
+def _rows(records):
+    rows = []
+    for r in records:
+        row = {"run_id": r["run_id"], "controller": r["controller"], **{k: _label_value(v) for k, v in r["labels"].items()},
+               "status": r["status"], "error": r.get("error", "")}
+        for group in ("norm", "norm_after_5s", "tracking"):
+            for metric in METRICS:
+                if group == "tracking":
+                    for axis in "xy":
+                        t = (r.get("metrics") or {}).get("tracking") or {}
+                        row[f"{axis}_{metric}"] = (t.get(axis) or {}).get(metric, float("nan"))
+                else:
+                    row[f"{group}_{metric}"] = _metric(r, group, metric)
+        rows.append(row)
+    return rows
+
+
+def write_summary(records, out, params_keys) -> list[pathlib.Path]:
+    """sweep.csv, sweep.json, sweep.md and the two figures, each written atomically."""
+    out = pathlib.Path(out)
+    rows = _rows(records)
+    columns = list(rows[0].keys()) if rows else []
+
+    def csv_text(f):
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        w.writerows(rows)
+
+    written = [write_atomically(out / "sweep.csv", csv_text)]
+    written.append(write_atomically(out / "sweep.json", lambda f: json.dump(rows, f, indent=1, default=str)))
+    lines = [
+        "# Sweep: norm of the task-space error ||mu_d - mu|| (m)",
+        "",
+        "RMS and max over the whole run and from t = 5 s on; `status` other than ok names the failure.",
+        "",
+        "| " + " | ".join(["controller", *params_keys, "RMS", "max", "RMS after 5 s", "max after 5 s", "status"]) + " |",
+        "|" + "---|" * (len(params_keys) + 6),
+    ]
+    for row in rows:
+        cells = [row["controller"], *(str(row[k]) for k in params_keys)]
+        cells += [f"{row[c]:.4g}" for c in ("norm_rms", "norm_max_error", "norm_after_5s_rms", "norm_after_5s_max_error")]
+        cells.append(row["status"] if row["status"] == "ok" else f"{row['status']}: {row['error'][:80]}")
+        lines.append("| " + " | ".join(cells) + " |")
+    written.append(write_atomically(out / "sweep.md", lambda f: f.write("\n".join(lines) + "\n")))
+    written += sweep_figures(records, out, params_keys)
+    return written
+
+
+def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
+    """fig_sweep_error_norm.png (||e(t)|| per value, one panel per controller, like the
+    paper's Figs. 14-16) and fig_sweep_summary.png (RMS and max against the parameter)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = pathlib.Path(out)
+    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    key = params_keys[0]
+    others = params_keys[1:]
+    values = list(dict.fromkeys(json.dumps(r["labels"][key]) for r in records))
+    cmap = plt.get_cmap("viridis")
+    fig, axes = plt.subplots(1, len(controllers), figsize=(5.5 * len(controllers), 4), sharey=True, squeeze=False)
+    for ax, controller in zip(axes[0], controllers):
+        for r in records:
+            if r["controller"] != controller:
+                continue
+            series = load_series(out, r["run_id"]) if r["status"] == "ok" else None
+            if series is None:
+                continue
+            i = values.index(json.dumps(r["labels"][key]))
+            label = f"{key.split('.')[-1]} = {r['labels'][key]}" + "".join(f", {o.split('.')[-1]} = {r['labels'][o]}" for o in others)
+            ax.semilogy(series["t"], np.maximum(series["error_norm"], 1e-6), color=cmap(i / max(1, len(values) - 1)), lw=0.9, label=label)
+        ax.set_title(controller)
+        ax.set_ylim(bottom=1e-5)  # ||e(0)|| = 0 would pull the axis to the clamp
+        ax.set_xlabel("t (s)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].set_ylabel("||mu_d - mu|| (m, log scale)")
+    axes[0][-1].legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"Norm of the task-space error for each {key}")
+    fig.tight_layout()
+    paths = [_save(fig, out / "fig_sweep_error_norm.png")]
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    panels = (("norm", "rms", "RMS ||e||, whole run"), ("norm", "max_error", "max ||e||, whole run"),
+              ("norm_after_5s", "rms", "RMS ||e||, t >= 5 s"), ("norm_after_5s", "max_error", "max ||e||, t >= 5 s"))
+    for ax, (group, metric, title) in zip(axes.flat, panels):
+        for controller in controllers:
+            groups = {}
+            for r in records:
+                if r["controller"] == controller and isinstance(r["labels"][key], (int, float)):
+                    tag = ", ".join(f"{o.split('.')[-1]}={r['labels'][o]}" for o in others)
+                    groups.setdefault(tag, []).append((r["labels"][key], _metric(r, group, metric)))
+            for tag, pts in groups.items():
+                if all(math.isnan(y) for _, y in pts):
+                    continue  # every run of this curve failed
+                pts.sort()
+                x, y = zip(*pts)
+                ax.plot(x, np.asarray(y) * 1000, "o-", label=controller + (f" ({tag})" if tag else ""))
+        ax.set_title(title)
+        ax.set_ylabel("mm")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel(key)
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle(f"Sensitivity to {key} (missing points: runs that failed)")
+    fig.tight_layout()
+    paths.append(_save(fig, out / "fig_sweep_summary.png"))
+    return paths
+
+
+def _save(fig, path):
+    import matplotlib.pyplot as plt
+
+    write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=110), binary=True)
+    plt.close(fig)
+    return path
