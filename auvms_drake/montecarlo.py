@@ -38,9 +38,9 @@ METRICS = (
     ("y ME", "tracking", "y", "max_error"),
     ("y RMS", "tracking", "y", "rms"),
     ("y L2", "tracking", "y", "l2"),
-    ("||e|| RMS", "norm", None, "rms"),
-    ("||e|| max, t>=5s", "norm_after_5s", None, "max_error"),
-    ("||e|| RMS, t>=5s", "norm_after_5s", None, "rms"),
+    ("‖e‖ RMS", "norm", None, "rms"),
+    ("‖e‖ max, t>=5s", "norm_after_5s", None, "max_error"),
+    ("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"),
 )
 
 
@@ -145,21 +145,29 @@ def write_summary(records, out) -> list[pathlib.Path]:
     out = pathlib.Path(out)
     stats = summary(records)
     written = [write_atomically(out / "montecarlo.json", lambda f: json.dump(stats, f, indent=1))]
+    controllers = list(stats["controllers"])
     lines = [
-        f"# Monte Carlo: {stats['draws']} random conditions x {len(stats['controllers'])} controllers",
+        f"# Monte Carlo: {stats['draws']} random conditions x {len(controllers)} controllers",
         "",
-        "Task-space error in mm: mean ± std [95 % confidence interval of the mean].",
+        "Task-space error in mm: mean ± std [95 % confidence interval of the mean]; "
+        + ", ".join(f"{c}: {s['ok']} runs finished" for c, s in stats["controllers"].items()) + ".",
         "",
-        "| controller | ok | " + " | ".join(label for label, *_ in METRICS) + " |",
-        "|---|---|" + "---|" * len(METRICS),
+        "| metric | " + " | ".join(controllers) + " |",
+        "|---|" + "---|" * len(controllers),
     ]
-    for c, s in stats["controllers"].items():
-        lines.append(f"| {c} | {s['ok']} | " + " | ".join(_fmt(s["metrics"][label]) for label, *_ in METRICS) + " |")
-    lines += ["", "Paired differences A - B over the same draws (mm; negative: A has less error), and the share of draws A wins:", "",
-              "| A - B | " + " | ".join(label for label, *_ in METRICS) + " |", "|---|" + "---|" * len(METRICS)]
-    for pair, per_metric in stats["paired"].items():
-        cells = [f"{_fmt(per_metric[label])}; A wins {100 * per_metric[label].get('fraction_a_lower', math.nan):.0f} %" for label, *_ in METRICS]
-        lines.append(f"| {pair} | " + " | ".join(cells) + " |")
+    for label, *_ in METRICS:
+        lines.append(f"| {label} | " + " | ".join(_fmt(stats["controllers"][c]["metrics"][label]) for c in controllers) + " |")
+    pairs = list(stats["paired"])
+    if pairs:
+        lines += ["", "Paired differences A - B over the same draws, mm (negative: A has less error), "
+                  "and the share of draws in which A has less error:", "",
+                  "| metric | " + " | ".join(pairs) + " |", "|---|" + "---|" * len(pairs)]
+        for label, *_ in METRICS:
+            cells = []
+            for pair in pairs:
+                p = stats["paired"][pair][label]
+                cells.append(f"{_fmt(p)}; A wins {100 * p.get('fraction_a_lower', math.nan):.0f} %")
+            lines.append(f"| {label} | " + " | ".join(cells) + " |")
     failed = [f for s in stats["controllers"].values() for f in s["failed"]]
     if failed:
         lines += ["", "Runs that did not finish:", ""] + [f"- {f['run_id']}: {f['status']}: {f['error']}" for f in failed]
@@ -190,7 +198,7 @@ def figures(records, out) -> list[pathlib.Path]:
     out = pathlib.Path(out)
     controllers = list(dict.fromkeys(r["controller"] for r in records))
     draws = sorted({r["labels"]["draw"] for r in records})
-    shown = [m for m in METRICS if m[0] in ("x ME", "y ME", "x RMS", "y RMS", "||e|| RMS, t>=5s", "||e|| max, t>=5s")]
+    shown = [m for m in METRICS if m[0] in ("x ME", "y ME", "x RMS", "y RMS", "‖e‖ RMS, t>=5s", "‖e‖ max, t>=5s")]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
     jitter = np.random.default_rng(0).uniform(-0.12, 0.12, len(draws))  # display only
     for ax, (label, g, a, m) in zip(axes.flat, shown):
@@ -210,7 +218,7 @@ def figures(records, out) -> list[pathlib.Path]:
     if pairs:
         fig, axes = plt.subplots(1, len(pairs), figsize=(4.5 * len(pairs), 3.6), squeeze=False)
         for ax, (a, b) in zip(axes[0], pairs):
-            for label, g, ax_, m in (("||e|| RMS, t>=5s", "norm_after_5s", None, "rms"), ("x ME", "tracking", "x", "max_error")):
+            for label, g, ax_, m in (("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"), ("x ME", "tracking", "x", "max_error")):
                 d = 1000 * (_by_draw(records, a, g, ax_, m, draws) - _by_draw(records, b, g, ax_, m, draws))
                 ax.hist(d[np.isfinite(d)], bins=25, alpha=0.6, label=label)
             ax.axvline(0, color="k", lw=0.8)

@@ -151,7 +151,7 @@ def write_summary(records, out, params_keys) -> list[pathlib.Path]:
     written = [write_atomically(out / "sweep.csv", csv_text)]
     written.append(write_atomically(out / "sweep.json", lambda f: json.dump(rows, f, indent=1, default=str)))
     lines = [
-        "# Sweep: norm of the task-space error ||mu_d - mu|| (m)",
+        "# Sweep: norm of the task-space error ‖mu_d - mu‖ (m)",
         "",
         "RMS and max over the whole run and from t = 5 s on; `status` other than ok names the failure.",
         "",
@@ -163,9 +163,25 @@ def write_summary(records, out, params_keys) -> list[pathlib.Path]:
         cells += [f"{row[c]:.4g}" for c in ("norm_rms", "norm_max_error", "norm_after_5s_rms", "norm_after_5s_max_error")]
         cells.append(row["status"] if row["status"] == "ok" else f"{row['status']}: {row['error'][:80]}")
         lines.append("| " + " | ".join(cells) + " |")
+    lines += sensitivity_lines(rows, params_keys)
     written.append(write_atomically(out / "sweep.md", lambda f: f.write("\n".join(lines) + "\n")))
     written += sweep_figures(records, out, params_keys)
     return written
+
+
+def sensitivity_lines(rows, params_keys) -> list[str]:
+    """Per controller, the spread of each error measure over the swept values:
+    min, max and max/min (1 = insensitive), over the runs that finished."""
+    lines = ["", f"Spread over the swept values of {', '.join(params_keys)} (mm; max/min = 1 is insensitive):", "",
+             "| controller | measure | min | max | max/min |", "|---|---|---|---|---|"]
+    for controller in dict.fromkeys(r["controller"] for r in rows):
+        for column, name in (("norm_rms", "RMS ‖e‖"), ("norm_max_error", "max ‖e‖"),
+                             ("norm_after_5s_rms", "RMS ‖e‖, t >= 5 s"), ("norm_after_5s_max_error", "max ‖e‖, t >= 5 s")):
+            values = [r[column] for r in rows if r["controller"] == controller and r["status"] == "ok" and not math.isnan(r[column])]
+            if values:
+                lo, hi = min(values), max(values)
+                lines.append(f"| {controller} | {name} | {1000 * lo:.3f} | {1000 * hi:.3f} | {hi / lo:.2f} |")
+    return lines
 
 
 def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
@@ -204,8 +220,8 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     paths = [_save(fig, out / "fig_sweep_error_norm.png")]
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
-    panels = (("norm", "rms", "RMS ||e||, whole run"), ("norm", "max_error", "max ||e||, whole run"),
-              ("norm_after_5s", "rms", "RMS ||e||, t >= 5 s"), ("norm_after_5s", "max_error", "max ||e||, t >= 5 s"))
+    panels = (("norm", "rms", "RMS ‖e‖, whole run"), ("norm", "max_error", "max ‖e‖, whole run"),
+              ("norm_after_5s", "rms", "RMS ‖e‖, t >= 5 s"), ("norm_after_5s", "max_error", "max ‖e‖, t >= 5 s"))
     for ax, (group, metric, title) in zip(axes.flat, panels):
         for controller in controllers:
             groups = {}
