@@ -39,16 +39,17 @@ class TaskSpaceControlLaw(LeafSystem):
         self.DeclareVectorOutputPort("tau_ct", 2, self._calc)
 
     def _calc(self, context, output):
-        feedback = self._feedback.Eval(context)
-        tau_dis = self._tau_dis.Eval(context)
+        # Each input once, as floats: indexing a numpy array costs ~0.15 us per element.
+        feedback = self._feedback.Eval(context).tolist()
+        tau_dis = self._tau_dis.Eval(context).tolist()
         if self.law == "l-pid":
-            output.SetFromVector(feedback - tau_dis)
+            output.SetFromVector([feedback[0] - tau_dis[0], feedback[1] - tau_dis[1]])
             return
-        d = self._desired.Eval(context)
-        mu = self._mu.Eval(context)
-        mu_dot = self._mu_dot.Eval(context)
-        L = self._inertia.Eval(context)
-        bias = self._bias.Eval(context)
+        d = self._desired.Eval(context).tolist()
+        mu = self._mu.Eval(context).tolist()
+        mu_dot = self._mu_dot.Eval(context).tolist()
+        L = self._inertia.Eval(context).tolist()
+        bias = self._bias.Eval(context).tolist()
         a = []
         for i in range(2):
             lam = self._L[i]

@@ -30,7 +30,7 @@ from auvms_drake.scenario import DisturbanceEstimatorConfig
 class DisturbanceEstimator(LeafSystem):
     def __init__(self, cfg: DisturbanceEstimatorConfig, Gamma, period: float, initial_estimate):
         super().__init__()
-        self._gamma = np.asarray(Gamma, dtype=float)
+        self._gamma = [float(g) for g in Gamma]
         self._kappa = cfg.s_coupling
         self._h = period
         self._tau_ct = self.DeclareVectorInputPort("tau_ct", 2)
@@ -46,15 +46,21 @@ class DisturbanceEstimator(LeafSystem):
         )
 
     def _calc(self, context, output):
-        upsilon = context.get_discrete_state(self._upsilon).get_value()
-        output.SetFromVector(upsilon + self._gamma * self._mu_dot.Eval(context))
+        upsilon = context.get_discrete_state(self._upsilon).get_value().tolist()
+        mu_dot = self._mu_dot.Eval(context).tolist()
+        output.SetFromVector([upsilon[0] + self._gamma[0] * mu_dot[0], upsilon[1] + self._gamma[1] * mu_dot[1]])
 
     def _update(self, context, discrete_state):
-        upsilon = context.get_discrete_state(self._upsilon).get_value()
-        mu_dot = self._mu_dot.Eval(context)
-        L = self._inertia.Eval(context)
-        residual = self._tau_ct.Eval(context) + upsilon + self._gamma * mu_dot - self._bias.Eval(context)
-        r0, r1 = (self._gamma * residual + self._kappa * self._feedback.Eval(context)).tolist()
+        upsilon = context.get_discrete_state(self._upsilon).get_value().tolist()
+        mu_dot = self._mu_dot.Eval(context).tolist()
+        L = self._inertia.Eval(context).tolist()
+        tau_ct = self._tau_ct.Eval(context).tolist()
+        bias = self._bias.Eval(context).tolist()
+        S = self._feedback.Eval(context).tolist()
+        g, k = self._gamma, self._kappa
+        # Gamma (tau_ct + Upsilon + Gamma mu' - eta) + kappa S, per axis
+        r0 = g[0] * (tau_ct[0] + upsilon[0] + g[0] * mu_dot[0] - bias[0]) + k * S[0]
+        r1 = g[1] * (tau_ct[1] + upsilon[1] + g[1] * mu_dot[1] - bias[1]) + k * S[1]
         # Lambda^-1 rhs for the 2 x 2 task inertia, in closed form
         det = L[0] * L[3] - L[1] * L[2]
         step = [(L[3] * r0 - L[1] * r1) / det, (L[0] * r1 - L[2] * r0) / det]

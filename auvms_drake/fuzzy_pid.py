@@ -41,9 +41,9 @@ class FuzzyPID(LeafSystem):
         self.DeclareVectorOutputPort("S_PID", 2, self._calc)
 
     def _calc_fuzzy(self, context, value):
-        d = self._desired.Eval(context)
-        mu = self._mu.Eval(context)
-        mu_dot = self._mu_dot.Eval(context)
+        d = self._desired.Eval(context).tolist()
+        mu = self._mu.Eval(context).tolist()
+        mu_dot = self._mu_dot.Eval(context).tolist()
         c = self._cfg
         value.set_value([infer_scalar(c.Ke[i] * (d[i] - mu[i]), c.Kd[i] * (d[2 + i] - mu_dot[i])) for i in range(2)])
 
@@ -52,13 +52,13 @@ class FuzzyPID(LeafSystem):
 
     def _calc(self, context, output):
         u = self._fuzzy(context)
-        integral = context.get_discrete_state(self._integral).get_value()
+        integral = context.get_discrete_state(self._integral).get_value().tolist()
         c = self._cfg
         output.SetFromVector([c.K1[i] * u[i] + c.K2[i] * integral[i] for i in range(2)])
 
     def _update(self, context, discrete_state):
         u = self._fuzzy(context)
-        integral = context.get_discrete_state(self._integral).get_value()
+        integral = context.get_discrete_state(self._integral).get_value().tolist()
         limit = self._cfg.integral_limit
         discrete_state.get_mutable_vector(self._integral).SetFromVector(
             [min(max(integral[i] + self._h * u[i], -limit), limit) for i in range(2)]

@@ -27,20 +27,20 @@ class PIDFeedback(LeafSystem):
         self.DeclareVectorOutputPort("chi", 2, self._calc)
 
     def _errors(self, context):
-        d = self._desired.Eval(context)
-        mu = self._mu.Eval(context)
-        mu_dot = self._mu_dot.Eval(context)
+        d = self._desired.Eval(context).tolist()
+        mu = self._mu.Eval(context).tolist()
+        mu_dot = self._mu_dot.Eval(context).tolist()
         return [d[i] - mu[i] for i in range(2)], [d[2 + i] - mu_dot[i] for i in range(2)]
 
     def _calc(self, context, output):
         e, de = self._errors(context)
-        z = context.get_discrete_state(self._integral).get_value()
+        z = context.get_discrete_state(self._integral).get_value().tolist()
         g = self._g
         output.SetFromVector([g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)])
 
     def _update(self, context, discrete_state):
         e, _ = self._errors(context)
-        z = context.get_discrete_state(self._integral).get_value()
+        z = context.get_discrete_state(self._integral).get_value().tolist()
         limit = self._g.integral_limit
         discrete_state.get_mutable_vector(self._integral).SetFromVector(
             [min(max(z[i] + self._h * e[i], -limit), limit) for i in range(2)]

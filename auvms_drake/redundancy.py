@@ -41,9 +41,9 @@ class RedundancyResolution(LeafSystem):
         )
 
     def _split(self, context, value):
-        J = self._J.Eval(context)
-        F0, F1 = self._tau_ct.Eval(context)
-        null = self._null.Eval(context)
+        J = self._J.Eval(context).tolist()
+        F0, F1 = self._tau_ct.Eval(context).tolist()
+        null = self._null.Eval(context).tolist()
         tau = [J[k] * F0 + J[5 + k] * F1 + null[k] for k in range(5)]  # J' tau_ct + N' tau_0
         value.set_value(body_wrench_and_joint_torques(tau, self._q.Eval(context)[2]))
 

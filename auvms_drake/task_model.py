@@ -43,26 +43,26 @@ class NominalTaskModel(LeafSystem):
         for name, size, get in (
             ("mu", 2, lambda t: t.mu),
             ("mu_dot", 2, lambda t: t.mu_dot),
-            ("task_inertia", 4, lambda t: t.Lambda.ravel()),
+            ("task_inertia", 4, lambda t: t.Lambda_flat),
             ("task_bias", 2, lambda t: t.eta),
-            ("jacobian", 10, lambda t: t.J.ravel()),
+            ("jacobian", 10, lambda t: t.J_flat),
             ("null_space_force", 5, lambda t: t.tau_null),
         ):
             self.DeclareVectorOutputPort(name, size, self._make_output(get), prerequisites_of_calc=deps)
 
     def _compute(self, context, value):
         self.calls += 1
-        integral = context.get_discrete_state(self._posture_integral).get_value()
+        integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
         value.set_value(
             task_terms(
-                self.model, self._q.Eval(context), self._v.Eval(context), self._q_nominal, self._kp, self._kd,
+                self.model, self._q.Eval(context).tolist(), self._v.Eval(context).tolist(), self._q_nominal, self._kp, self._kd,
                 integral, self._ki,
             )
         )
 
     def _update(self, context, discrete_state):
-        q = self._q.Eval(context)
-        integral = context.get_discrete_state(self._posture_integral).get_value()
+        q = self._q.Eval(context).tolist()
+        integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
         new = [
             min(max(integral[i] + self._h * wrap_angle(q[2 + i] - self._q_nominal[i]), -self._limit), self._limit)
             for i in range(3)

@@ -100,16 +100,25 @@ class NominalModel:
         return assemble_mass_matrix(*blocks), np.array(h)
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class TaskTerms:
-    """Everything the task-space controllers need at one sample."""
+    """Everything the task-space controllers need at one sample, as plain float tuples
+    (the block's output ports take them as they are; numpy arrays cost time per sample)."""
 
-    mu: np.ndarray  # end-effector position (2,), m, W
-    mu_dot: np.ndarray  # its velocity (2,), m/s
-    Lambda: np.ndarray  # task inertia (2 x 2), kg
-    eta: np.ndarray  # task bias force (2,), N
-    J: np.ndarray  # task Jacobian (2 x 5)
-    tau_null: np.ndarray  # null-space generalized force (5,)
+    mu: tuple  # end-effector position (2,), m, W
+    mu_dot: tuple  # its velocity (2,), m/s
+    Lambda_flat: tuple  # task inertia (2 x 2, row-major), kg
+    eta: tuple  # task bias force (2,), N
+    J_flat: tuple  # task Jacobian (2 x 5, row-major)
+    tau_null: tuple  # null-space generalized force (5,)
+
+    @property
+    def Lambda(self) -> np.ndarray:
+        return np.reshape(self.Lambda_flat, (2, 2))
+
+    @property
+    def J(self) -> np.ndarray:
+        return np.reshape(self.J_flat, (2, 5))
 
 
 def wrap_angle(a):
@@ -147,8 +156,8 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
     follow the arm. Then Jbar' tau_0 = Lambda J M^-1 tau_0 = Lambda J x_h (as J a_0 = 0).
     Scalar float arithmetic: this runs at every control sample.
     """
-    q = [float(x) for x in q]
-    v = [float(x) for x in v]
+    q = q if isinstance(q, list) else [float(x) for x in q]  # plain floats: see kinematics.py
+    v = v if isinstance(v, list) else [float(x) for x in v]
     blocks, h = model.blocks_and_bias(q, v)
     A00, A01, A11, B0, B1, D = blocks
     solve = SchurSolver(*blocks)
@@ -184,10 +193,7 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
     ]
     F0, F1 = L00 * w0 + L01 * w1, L01 * w0 + L11 * w1
     tau_null = [Ma[k] + h[k] - (j0[k] * F0 + j1[k] * F1) for k in range(5)]
-    return TaskTerms(
-        np.array(mu), np.array([dot(j0, v), dot(j1, v)]), np.array([[L00, L01], [L01, L11]]),
-        np.array(eta), np.array([j0, j1]), np.array(tau_null),
-    )
+    return TaskTerms(mu, (dot(j0, v), dot(j1, v)), (L00, L01, L01, L11), eta, (*j0, *j1), tuple(tau_null))
 
 
 def body_wrench_and_joint_torques(tau, psi):
