@@ -99,6 +99,15 @@ def run_one(spec: RunSpec) -> dict:
     return record
 
 
+def controllers_of(records) -> list[str]:
+    """The controllers in a batch's records, in a fixed order (the CLI's), so tables and
+    legends do not depend on which run finished first."""
+    from auvms_drake.controllers import CONTROLLERS
+
+    names = {r["controller"] for r in records}
+    return [c for c in (*CONTROLLERS, "none") if c in names]
+
+
 def _failed(spec: RunSpec, message: str) -> dict:
     return {"run_id": spec.run_id, "controller": spec.controller, "labels": spec.labels, "status": "failed", "error": message}
 

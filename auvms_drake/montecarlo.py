@@ -22,7 +22,7 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.batch import RunSpec, load_series
+from auvms_drake.batch import RunSpec, controllers_of, load_series
 from auvms_drake.outputs import write_atomically
 from auvms_drake.scenario import ConstantCurrent, Scenario
 from auvms_drake.scenario_io import ScenarioError, dump_scenario, validate
@@ -113,7 +113,7 @@ def _by_draw(records, controller, group, axis, metric, draws) -> np.ndarray:
 
 
 def summary(records) -> dict:
-    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    controllers = controllers_of(records)
     draws = sorted({r["labels"]["draw"] for r in records})
     out = {"runs": len(records), "draws": len(draws), "controllers": {}, "paired": {}}
     for c in controllers:
@@ -143,6 +143,7 @@ def _fmt(s: dict) -> str:
 def write_summary(records, out) -> list[pathlib.Path]:
     """montecarlo.json, .md, .csv and the figures, each written atomically."""
     out = pathlib.Path(out)
+    records = sorted(records, key=lambda r: r["run_id"])
     stats = summary(records)
     written = [write_atomically(out / "montecarlo.json", lambda f: json.dump(stats, f, indent=1))]
     controllers = list(stats["controllers"])
@@ -196,7 +197,7 @@ def figures(records, out) -> list[pathlib.Path]:
     from auvms_drake.sweep import _save
 
     out = pathlib.Path(out)
-    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    controllers = controllers_of(records)
     draws = sorted({r["labels"]["draw"] for r in records})
     shown = [m for m in METRICS if m[0] in ("x ME", "y ME", "x RMS", "y RMS", "‖e‖ RMS, t>=5s", "‖e‖ max, t>=5s")]
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
@@ -218,9 +219,15 @@ def figures(records, out) -> list[pathlib.Path]:
     if pairs:
         fig, axes = plt.subplots(1, len(pairs), figsize=(4.5 * len(pairs), 3.6), squeeze=False)
         for ax, (a, b) in zip(axes[0], pairs):
+            shown = {}
             for label, g, ax_, m in (("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"), ("x ME", "tracking", "x", "max_error")):
                 d = 1000 * (_by_draw(records, a, g, ax_, m, draws) - _by_draw(records, b, g, ax_, m, draws))
-                ax.hist(d[np.isfinite(d)], bins=25, alpha=0.6, label=label)
+                shown[label] = d[np.isfinite(d)]
+            values = np.concatenate(list(shown.values()))
+            bins = np.histogram_bin_edges(values, bins=25) if values.size else 10  # shared, so bars compare
+            for label, d in shown.items():
+                ax.hist(d, bins=bins, alpha=0.6, label=label)
+            ax.set_ylabel("draws")
             ax.axvline(0, color="k", lw=0.8)
             ax.set_title(f"{a} - {b}")
             ax.set_xlabel("paired difference (mm); < 0: first is better")

@@ -23,7 +23,7 @@ import pathlib
 import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
-from auvms_drake.batch import RunSpec, load_series
+from auvms_drake.batch import RunSpec, controllers_of, load_series
 from auvms_drake.outputs import write_atomically
 from auvms_drake.scenario import Scenario
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, dump_scenario
@@ -102,6 +102,10 @@ def sweep_specs(scenario: Scenario, params: list[str], controllers) -> list[RunS
     parsed = [parse_param(p, scenario) for p in params]
     if not parsed:
         raise ScenarioError("sweep needs at least one --param or a --preset")
+    keys = [key for key, _ in parsed]
+    for key in keys:
+        if keys.count(key) > 1:
+            raise ScenarioError(f"--param '{key}' is given twice (a --preset sets its key too)")
     specs = []
     for index, combo in enumerate(itertools.product(*(values for _, values in parsed))):
         overrides = [f"{key}={_yaml(value)}" for (key, _), value in zip(parsed, combo)]
@@ -140,6 +144,7 @@ def _rows(records):
 def write_summary(records, out, params_keys) -> list[pathlib.Path]:
     """sweep.csv, sweep.json, sweep.md and the two figures, each written atomically."""
     out = pathlib.Path(out)
+    records = sorted(records, key=lambda r: r["run_id"])
     rows = _rows(records)
     columns = list(rows[0].keys()) if rows else []
 
@@ -174,7 +179,7 @@ def sensitivity_lines(rows, params_keys) -> list[str]:
     min, max and max/min (1 = insensitive), over the runs that finished."""
     lines = ["", f"Spread over the swept values of {', '.join(params_keys)} (mm; max/min = 1 is insensitive):", "",
              "| controller | measure | min | max | max/min |", "|---|---|---|---|---|"]
-    for controller in dict.fromkeys(r["controller"] for r in rows):
+    for controller in controllers_of(rows):
         for column, name in (("norm_rms", "RMS ‖e‖"), ("norm_max_error", "max ‖e‖"),
                              ("norm_after_5s_rms", "RMS ‖e‖, t >= 5 s"), ("norm_after_5s_max_error", "max ‖e‖, t >= 5 s")):
             values = [r[column] for r in rows if r["controller"] == controller and r["status"] == "ok" and not math.isnan(r[column])]
@@ -193,7 +198,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     import matplotlib.pyplot as plt
 
     out = pathlib.Path(out)
-    controllers = list(dict.fromkeys(r["controller"] for r in records))
+    controllers = controllers_of(records)
     key = params_keys[0]
     others = params_keys[1:]
     values = list(dict.fromkeys(json.dumps(r["labels"][key]) for r in records))

@@ -48,6 +48,8 @@ def test_parse_param_lists_ranges_and_broadcast():
         parse_param("controller.Kk=1,2", s)
     with pytest.raises(ScenarioError, match="controller.Kc"):  # bad values are caught before any run
         sweep_specs(s, ["controller.Kc=5,-1"], ["proposed"])
+    with pytest.raises(ScenarioError, match="given twice"):
+        sweep_specs(s, ["controller.Kc=5", "controller.Kc=6"], ["proposed"])
 
 
 def test_draws_are_reproducible_bounded_and_independent_of_batch_size():
@@ -172,3 +174,25 @@ def test_cli_batch_errors_are_one_line(tmp_path):
         r = auvms(*args, "--out", str(tmp_path / "x"))
         assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_a_dead_worker_costs_only_its_run(tmp_path):
+    import multiprocessing
+    import threading
+
+    specs = sweep_specs(short(20.0), ["controller.Kc=5,10,20,30"], ["l-pid"])
+    result = {}
+    thread = threading.Thread(target=lambda: result.update(records=execute(specs, tmp_path, "sweep", workers=1, progress=False)))
+    thread.start()
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not read_results(tmp_path / RESULTS):
+        time.sleep(0.02)
+    workers = multiprocessing.active_children()
+    assert workers, "the pool's worker process must be running"
+    for w in workers:
+        os.kill(w.pid, signal.SIGKILL)  # what a segfault or the OOM killer does
+    thread.join(timeout=300)
+    status = [r["status"] for r in result["records"]]
+    assert len(status) == 4 and status.count("failed") == 1 and status.count("ok") == 3, status
+    dead = next(r for r in result["records"] if r["status"] == "failed")
+    assert "worker process died" in dead["error"]
