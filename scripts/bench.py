@@ -15,6 +15,7 @@ from auvms_drake.fuzzy import infer_scalar
 from auvms_drake.bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
+from auvms_drake.task_space import task_terms
 
 
 def closed_loop(duration, controller):
@@ -24,6 +25,27 @@ def closed_loop(duration, controller):
     integrator = sim.simulator.get_integrator()
     calls = {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems}
     return {"wall_time_s": wall, "steps": integrator.get_num_steps_taken(), "python_system_calls": calls}
+
+
+def controller_arithmetic_us():
+    """The pure-Python arithmetic of one proposed-controller sample, with no Drake: the
+    nominal task model, two fuzzy inferences and the trajectory (best of 7 batches). It
+    is the floor under the controller blocks' cost per 10 ms sample."""
+    scenario = apply_overrides(load_scenario("paper"), ["duration=1"])
+    sim = build_simulation(scenario, controller="proposed")
+    model, trajectory = sim.control.model, sim.control.trajectory
+    q, v = [1.2, 0.4, 0.1, 0.8, -1.4], [0.1, -0.05, 0.02, 0.1, -0.1]
+    nominal, gains = [0.0, 0.785, -1.571], [4.0, 4.0, 4.0]
+
+    def sample():
+        task_terms(model, q, v, nominal, gains, gains, (0.0, 0.0, 0.0), (2.0, 2.0, 2.0))
+        infer_scalar(0.37, -0.12)
+        infer_scalar(-0.2, 0.5)
+        trajectory(42.0)
+
+    number = 5000
+    best = min(timeit.repeat(sample, number=number, repeat=7))
+    return 1e6 * best / number
 
 
 def fuzzy_call_us():
@@ -51,6 +73,7 @@ def main():
         "steps": best["steps"],
         "python_system_calls": best["python_system_calls"],
         "fuzzy_inference_us_per_call": fuzzy_call_us(),
+        "controller_arithmetic_us_per_sample": controller_arithmetic_us(),
         "target_fuzzy_us_per_call": 10.0,
         "machine": machine_info(),
     }
