@@ -21,6 +21,19 @@ from pydrake.systems.framework import LeafSystem
 LAWS = ("proposed", "nl-pid", "l-pid")
 
 
+def task_force(law, Kc, Lam, d, mu, mu_dot, feedback, tau_dis, L, bias):
+    """tau_ct (2 floats) of eqs. 29-30, 45 or 44 from plain float sequences:
+    d = [mu_d, mu_d', mu_d''], L = Lambda row-major, bias = eta."""
+    if law == "l-pid":
+        return [feedback[0] - tau_dis[0], feedback[1] - tau_dis[1]]
+    a = []
+    for i in range(2):
+        lam = Lam[i]
+        e, de = d[i] - mu[i], d[2 + i] - mu_dot[i]
+        a.append(d[4 + i] + 2 * lam * de + lam * lam * e + Kc[i] * feedback[i])  # mu_r'' + Kc S
+    return [L[0] * a[0] + L[1] * a[1] - tau_dis[0] + bias[0], L[2] * a[0] + L[3] * a[1] - tau_dis[1] + bias[1]]
+
+
 class TaskSpaceControlLaw(LeafSystem):
     def __init__(self, law: str, Kc, Lambda):
         super().__init__()
@@ -43,18 +56,12 @@ class TaskSpaceControlLaw(LeafSystem):
         feedback = self._feedback.Eval(context).tolist()
         tau_dis = self._tau_dis.Eval(context).tolist()
         if self.law == "l-pid":
-            output.SetFromVector([feedback[0] - tau_dis[0], feedback[1] - tau_dis[1]])
+            output.SetFromVector(task_force(self.law, self._Kc, self._L, None, None, None, feedback, tau_dis, None, None))
             return
-        d = self._desired.Eval(context).tolist()
-        mu = self._mu.Eval(context).tolist()
-        mu_dot = self._mu_dot.Eval(context).tolist()
-        L = self._inertia.Eval(context).tolist()
-        bias = self._bias.Eval(context).tolist()
-        a = []
-        for i in range(2):
-            lam = self._L[i]
-            e, de = d[i] - mu[i], d[2 + i] - mu_dot[i]
-            a.append(d[4 + i] + 2 * lam * de + lam * lam * e + self._Kc[i] * feedback[i])  # mu_r'' + Kc S
         output.SetFromVector(
-            [L[0] * a[0] + L[1] * a[1] - tau_dis[0] + bias[0], L[2] * a[0] + L[3] * a[1] - tau_dis[1] + bias[1]]
+            task_force(
+                self.law, self._Kc, self._L, self._desired.Eval(context).tolist(), self._mu.Eval(context).tolist(),
+                self._mu_dot.Eval(context).tolist(), feedback, tau_dis, self._inertia.Eval(context).tolist(),
+                self._bias.Eval(context).tolist(),
+            )
         )

@@ -62,6 +62,12 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
         params, scenario.drag, scenario.added_mass, scenario.joint_friction, c.uncertainty, c.uncertainty_factors
     )
     trajectory = Trajectory(c.trajectory)
+    if c.implementation == "fused":
+        from auvms_drake.fused_controller import FusedController
+
+        fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
+        fused.set_name(f"controller_{law.replace('-', '_')}_fused")
+        return ControllerHandles(fused, model, trajectory, [fused])
     init = scenario.initial
     b = DiagramBuilder()
     reference = b.AddSystem(DesiredTrajectory(trajectory))

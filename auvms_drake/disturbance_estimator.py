@@ -27,6 +27,22 @@ from pydrake.systems.framework import LeafSystem
 from auvms_drake.scenario import DisturbanceEstimatorConfig
 
 
+def estimate(upsilon, gamma, mu_dot):
+    """tau^_dis = Upsilon + Gamma mu' (eq. 21), floats."""
+    return [upsilon[0] + gamma[0] * mu_dot[0], upsilon[1] + gamma[1] * mu_dot[1]]
+
+
+def upsilon_update(upsilon, gamma, kappa, h, tau_ct, mu_dot, L, bias, S):
+    """Upsilon[k+1] by forward Euler on eq. (22); L = Lambda row-major."""
+    g, k = gamma, kappa
+    # Gamma (tau_ct + Upsilon + Gamma mu' - eta) + kappa S, per axis
+    r0 = g[0] * (tau_ct[0] + upsilon[0] + g[0] * mu_dot[0] - bias[0]) + k * S[0]
+    r1 = g[1] * (tau_ct[1] + upsilon[1] + g[1] * mu_dot[1] - bias[1]) + k * S[1]
+    # Lambda^-1 rhs for the 2 x 2 task inertia, in closed form
+    det = L[0] * L[3] - L[1] * L[2]
+    return [upsilon[0] - h * (L[3] * r0 - L[1] * r1) / det, upsilon[1] - h * (L[0] * r1 - L[2] * r0) / det]
+
+
 class DisturbanceEstimator(LeafSystem):
     def __init__(self, cfg: DisturbanceEstimatorConfig, Gamma, period: float, initial_estimate):
         super().__init__()
@@ -47,23 +63,14 @@ class DisturbanceEstimator(LeafSystem):
 
     def _calc(self, context, output):
         upsilon = context.get_discrete_state(self._upsilon).get_value().tolist()
-        mu_dot = self._mu_dot.Eval(context).tolist()
-        output.SetFromVector([upsilon[0] + self._gamma[0] * mu_dot[0], upsilon[1] + self._gamma[1] * mu_dot[1]])
+        output.SetFromVector(estimate(upsilon, self._gamma, self._mu_dot.Eval(context).tolist()))
 
     def _update(self, context, discrete_state):
         upsilon = context.get_discrete_state(self._upsilon).get_value().tolist()
-        mu_dot = self._mu_dot.Eval(context).tolist()
-        L = self._inertia.Eval(context).tolist()
-        tau_ct = self._tau_ct.Eval(context).tolist()
-        bias = self._bias.Eval(context).tolist()
-        S = self._feedback.Eval(context).tolist()
-        g, k = self._gamma, self._kappa
-        # Gamma (tau_ct + Upsilon + Gamma mu' - eta) + kappa S, per axis
-        r0 = g[0] * (tau_ct[0] + upsilon[0] + g[0] * mu_dot[0] - bias[0]) + k * S[0]
-        r1 = g[1] * (tau_ct[1] + upsilon[1] + g[1] * mu_dot[1] - bias[1]) + k * S[1]
-        # Lambda^-1 rhs for the 2 x 2 task inertia, in closed form
-        det = L[0] * L[3] - L[1] * L[2]
-        step = [(L[3] * r0 - L[1] * r1) / det, (L[0] * r1 - L[2] * r0) / det]
         discrete_state.get_mutable_vector(self._upsilon).SetFromVector(
-            [upsilon[0] - self._h * step[0], upsilon[1] - self._h * step[1]]
+            upsilon_update(
+                upsilon, self._gamma, self._kappa, self._h, self._tau_ct.Eval(context).tolist(),
+                self._mu_dot.Eval(context).tolist(), self._inertia.Eval(context).tolist(),
+                self._bias.Eval(context).tolist(), self._feedback.Eval(context).tolist(),
+            )
         )

@@ -22,6 +22,22 @@ from auvms_drake.fuzzy import infer_scalar
 from auvms_drake.scenario import FuzzyPIDConfig
 
 
+def fuzzy_output(cfg: FuzzyPIDConfig, d, mu, mu_dot):
+    """u_f = FLC(Ke e, Kd e') per axis, from float sequences (d = [mu_d, mu_d', ...])."""
+    return [infer_scalar(cfg.Ke[i] * (d[i] - mu[i]), cfg.Kd[i] * (d[2 + i] - mu_dot[i])) for i in range(2)]
+
+
+def fuzzy_feedback(cfg: FuzzyPIDConfig, u, integral):
+    """S_PID = K1 u_f + K2 I."""
+    return [cfg.K1[i] * u[i] + cfg.K2[i] * integral[i] for i in range(2)]
+
+
+def fuzzy_integral_update(cfg: FuzzyPIDConfig, h, integral, u):
+    """I[k+1] = clip(I[k] + h u_f, +/- integral_limit), the anti-windup."""
+    limit = cfg.integral_limit
+    return [min(max(integral[i] + h * u[i], -limit), limit) for i in range(2)]
+
+
 class FuzzyPID(LeafSystem):
     def __init__(self, cfg: FuzzyPIDConfig, period: float):
         super().__init__()
@@ -41,27 +57,24 @@ class FuzzyPID(LeafSystem):
         self.DeclareVectorOutputPort("S_PID", 2, self._calc)
 
     def _calc_fuzzy(self, context, value):
-        d = self._desired.Eval(context).tolist()
-        mu = self._mu.Eval(context).tolist()
-        mu_dot = self._mu_dot.Eval(context).tolist()
-        c = self._cfg
-        value.set_value([infer_scalar(c.Ke[i] * (d[i] - mu[i]), c.Kd[i] * (d[2 + i] - mu_dot[i])) for i in range(2)])
+        value.set_value(
+            fuzzy_output(
+                self._cfg, self._desired.Eval(context).tolist(), self._mu.Eval(context).tolist(),
+                self._mu_dot.Eval(context).tolist(),
+            )
+        )
 
     def _fuzzy(self, context):
         return self._u.Eval(context)
 
     def _calc(self, context, output):
-        u = self._fuzzy(context)
         integral = context.get_discrete_state(self._integral).get_value().tolist()
-        c = self._cfg
-        output.SetFromVector([c.K1[i] * u[i] + c.K2[i] * integral[i] for i in range(2)])
+        output.SetFromVector(fuzzy_feedback(self._cfg, self._fuzzy(context), integral))
 
     def _update(self, context, discrete_state):
-        u = self._fuzzy(context)
         integral = context.get_discrete_state(self._integral).get_value().tolist()
-        limit = self._cfg.integral_limit
         discrete_state.get_mutable_vector(self._integral).SetFromVector(
-            [min(max(integral[i] + self._h * u[i], -limit), limit) for i in range(2)]
+            fuzzy_integral_update(self._cfg, self._h, integral, self._fuzzy(context))
         )
 
 

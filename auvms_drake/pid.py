@@ -14,6 +14,22 @@ from pydrake.systems.framework import LeafSystem
 from auvms_drake.scenario import PIDGains
 
 
+def task_errors(d, mu, mu_dot):
+    """(e, e') = (mu_d - mu, mu_d' - mu') as float lists."""
+    return [d[0] - mu[0], d[1] - mu[1]], [d[2] - mu_dot[0], d[3] - mu_dot[1]]
+
+
+def pid_feedback(g: PIDGains, e, de, z):
+    """chi = KP e + KI z + KD e'."""
+    return [g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)]
+
+
+def pid_integral_update(g: PIDGains, h, z, e):
+    """z[k+1] = clip(z[k] + h e, +/- integral_limit)."""
+    limit = g.integral_limit
+    return [min(max(z[i] + h * e[i], -limit), limit) for i in range(2)]
+
+
 class PIDFeedback(LeafSystem):
     def __init__(self, gains: PIDGains, period: float):
         super().__init__()
@@ -27,21 +43,16 @@ class PIDFeedback(LeafSystem):
         self.DeclareVectorOutputPort("chi", 2, self._calc)
 
     def _errors(self, context):
-        d = self._desired.Eval(context).tolist()
-        mu = self._mu.Eval(context).tolist()
-        mu_dot = self._mu_dot.Eval(context).tolist()
-        return [d[i] - mu[i] for i in range(2)], [d[2 + i] - mu_dot[i] for i in range(2)]
+        return task_errors(
+            self._desired.Eval(context).tolist(), self._mu.Eval(context).tolist(), self._mu_dot.Eval(context).tolist()
+        )
 
     def _calc(self, context, output):
         e, de = self._errors(context)
         z = context.get_discrete_state(self._integral).get_value().tolist()
-        g = self._g
-        output.SetFromVector([g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)])
+        output.SetFromVector(pid_feedback(self._g, e, de, z))
 
     def _update(self, context, discrete_state):
         e, _ = self._errors(context)
         z = context.get_discrete_state(self._integral).get_value().tolist()
-        limit = self._g.integral_limit
-        discrete_state.get_mutable_vector(self._integral).SetFromVector(
-            [min(max(z[i] + self._h * e[i], -limit), limit) for i in range(2)]
-        )
+        discrete_state.get_mutable_vector(self._integral).SetFromVector(pid_integral_update(self._g, self._h, z, e))

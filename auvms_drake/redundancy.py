@@ -19,6 +19,13 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from auvms_drake.task_space import body_wrench_and_joint_torques
 
 
+def split_task_force(J, tau_ct, null, psi):
+    """(body wrench [X, Y, N]_B, joint torques) of tau = J' tau_ct + N' tau_0; J row-major."""
+    F0, F1 = tau_ct
+    tau = [J[k] * F0 + J[5 + k] * F1 + null[k] for k in range(5)]
+    return body_wrench_and_joint_torques(tau, psi)
+
+
 class RedundancyResolution(LeafSystem):
     def __init__(self):
         super().__init__()
@@ -41,10 +48,11 @@ class RedundancyResolution(LeafSystem):
         )
 
     def _split(self, context, value):
-        J = self._J.Eval(context).tolist()
-        F0, F1 = self._tau_ct.Eval(context).tolist()
-        null = self._null.Eval(context).tolist()
-        tau = [J[k] * F0 + J[5 + k] * F1 + null[k] for k in range(5)]  # J' tau_ct + N' tau_0
-        value.set_value(body_wrench_and_joint_torques(tau, self._q.Eval(context)[2]))
+        value.set_value(
+            split_task_force(
+                self._J.Eval(context).tolist(), self._tau_ct.Eval(context).tolist(),
+                self._null.Eval(context).tolist(), self._q.Eval(context)[2],
+            )
+        )
 
 

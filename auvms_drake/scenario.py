@@ -304,6 +304,10 @@ class ControllerConfig:
     estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
     null_space: NullSpaceConfig = dc.field(default_factory=NullSpaceConfig)
     trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
+    # "blocks": one LeafSystem per block of Fig. 6, drawn by name in the diagram graph.
+    # "fused": the same functions in one LeafSystem (fused_controller.py), bit-identical
+    # outputs, about twice as fast per run: for batches.
+    implementation: str = "blocks"
 
 
 # ---------------------------------------------------------------- batches

@@ -288,6 +288,10 @@ def validate(scenario: Scenario) -> None:
             f"scenario key 'simulator.integration_scheme' = '{scenario.simulator.integration_scheme}': "
             f"use one of {', '.join(_SCHEMES)}"
         )
+    if scenario.controller.implementation not in ("blocks", "fused"):
+        raise ScenarioError(
+            f"scenario key 'controller.implementation' = '{scenario.controller.implementation}': use 'blocks' or 'fused'"
+        )
     _validate_montecarlo(scenario.montecarlo)
     if scenario.log_period > scenario.duration:
         raise ScenarioError(f"scenario key 'log_period' = {scenario.log_period}: longer than duration {scenario.duration}")

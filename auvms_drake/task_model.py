@@ -19,6 +19,11 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 from auvms_drake.task_space import NominalModel, task_terms, wrap_angle
 
 
+def posture_integral_update(integral, q, q_nominal, h, limit):
+    """Forward Euler on the (psi, th1, th2) posture error, clipped to +/- limit (rad s)."""
+    return [min(max(integral[i] + h * wrap_angle(q[2 + i] - q_nominal[i]), -limit), limit) for i in range(3)]
+
+
 class NominalTaskModel(LeafSystem):
     def __init__(self, model: NominalModel, q_nominal, kp, kd, ki=(0.0, 0.0, 0.0), integral_limit=1.0, period=0.01):
         super().__init__()
@@ -63,11 +68,9 @@ class NominalTaskModel(LeafSystem):
     def _update(self, context, discrete_state):
         q = self._q.Eval(context).tolist()
         integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
-        new = [
-            min(max(integral[i] + self._h * wrap_angle(q[2 + i] - self._q_nominal[i]), -self._limit), self._limit)
-            for i in range(3)
-        ]
-        discrete_state.get_mutable_vector(self._posture_integral).SetFromVector(new)
+        discrete_state.get_mutable_vector(self._posture_integral).SetFromVector(
+            posture_integral_update(integral, q, self._q_nominal, self._h, self._limit)
+        )
 
     def _make_output(self, get):
         def calc(context, output):

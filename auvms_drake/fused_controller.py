@@ -1,0 +1,104 @@
+"""Block `FusedController`: the controller half of Fig. 6 in one LeafSystem, for speed.
+
+The same sample as the block diagram of controllers.py: it calls the same functions
+(trajectory, task_space.task_terms, fuzzy_pid / pid, disturbance_estimator, control_law,
+redundancy) in the same order on the same floats, so its outputs are bit-identical to the
+blocks' (tests/test_fused_controller.py). What it saves is the crossing between Drake and
+Python: one cache computation, three output reads and one update per 10 ms sample instead
+of ~19 Python callbacks and ~35 port evaluations. Use it for batches, where speed matters
+and the diagram's drawing does not (`controller.implementation: fused`).
+
+    input  q_measured (5), v_measured (5)     from the sensors
+    output body_wrench_B (3)                  N, N, N m: to the thrust allocator
+    output joint_torques (2)                  N m: to the joint motors
+    output diagnostics (6)                    [tau_ct (2), S (2), tau^_dis (2)]
+    state  (7, FusedState)                    posture integral [psi, th1, th2] (rad s),
+                                              feedback integral [x, y] (fuzzy: s; PID: m s),
+                                              upsilon [x, y] (N)
+"""
+
+from __future__ import annotations
+
+from pydrake.common.containers import namedview
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
+
+from auvms_drake.control_law import task_force
+from auvms_drake.disturbance_estimator import estimate, upsilon_update
+from auvms_drake.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
+from auvms_drake.pid import pid_feedback, pid_integral_update, task_errors
+from auvms_drake.redundancy import split_task_force
+from auvms_drake.task_model import posture_integral_update
+from auvms_drake.task_space import task_terms
+
+FusedState = namedview(
+    "FusedState", ["posture_psi", "posture_th1", "posture_th2", "feedback_x", "feedback_y", "upsilon_x", "upsilon_y"]
+)
+
+
+class FusedController(LeafSystem):
+    def __init__(self, law, model, trajectory, scenario, initial_estimate):
+        super().__init__()
+        c = scenario.controller
+        self.law, self.model, self.trajectory = law, model, trajectory
+        self._h = scenario.control_period
+        ns = c.null_space
+        init = scenario.initial
+        self._q_nominal = [init.psi, init.th1, init.th2]
+        self._kp, self._kd, self._ki, self._posture_limit = list(ns.kp), list(ns.kd), list(ns.ki), ns.integral_limit
+        self._fuzzy = c.fuzzy
+        self._pid = c.nlpid if law == "nl-pid" else c.lpid
+        self._Kc = [float(k) for k in c.Kc]
+        self._Lambda = [float(k) for k in c.Lambda]
+        self._estimator = c.estimator.enabled
+        self._gamma = [float(g) for g in c.Gamma]
+        self._kappa = c.estimator.s_coupling
+        self.calls = 0
+        self._q = self.DeclareVectorInputPort("q_measured", 5)
+        self._v = self.DeclareVectorInputPort("v_measured", 5)
+        x0 = FusedState.Zero()
+        if self._estimator:
+            x0.upsilon_x, x0.upsilon_y = (float(u) for u in initial_estimate)
+        self._state = self.DeclareDiscreteState(x0[:])
+        self._cache = self.DeclareCacheEntry(
+            "sample",
+            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._sample),
+            prerequisites_of_calc={self.time_ticket(), self._q.ticket(), self._v.ticket(), self.xd_ticket()},
+        )
+        deps = {self._cache.ticket()}
+        self.DeclareVectorOutputPort("body_wrench_B", 3, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[0]), prerequisites_of_calc=deps)
+        self.DeclareVectorOutputPort("joint_torques", 2, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[1]), prerequisites_of_calc=deps)
+        self.DeclareVectorOutputPort("diagnostics", 6, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[2]), prerequisites_of_calc=deps)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+
+    def _sample(self, context, value):
+        """Outputs and next state of one sample, in the block diagram's order."""
+        self.calls += 1
+        q = self._q.Eval(context).tolist()
+        v = self._v.Eval(context).tolist()
+        x = context.get_discrete_state(self._state).get_value().tolist()
+        posture, integral, upsilon = x[0:3], x[3:5], x[5:7]
+        p, pd, pdd = self.trajectory(context.get_time())
+        d = [float(p[0]), float(p[1]), float(pd[0]), float(pd[1]), float(pdd[0]), float(pdd[1])]
+        terms = task_terms(self.model, q, v, self._q_nominal, self._kp, self._kd, posture, self._ki)
+        mu, mu_dot = terms.mu, terms.mu_dot
+        if self.law == "proposed":
+            u = fuzzy_output(self._fuzzy, d, mu, mu_dot)
+            S = fuzzy_feedback(self._fuzzy, u, integral)
+            next_integral = fuzzy_integral_update(self._fuzzy, self._h, integral, u)
+        else:
+            e, de = task_errors(d, mu, mu_dot)
+            S = pid_feedback(self._pid, e, de, integral)
+            next_integral = pid_integral_update(self._pid, self._h, integral, e)
+        tau_dis = estimate(upsilon, self._gamma, mu_dot) if self._estimator else [0.0, 0.0]
+        tau_ct = task_force(self.law, self._Kc, self._Lambda, d, mu, mu_dot, S, tau_dis, terms.Lambda_flat, terms.eta)
+        wrench, torques = split_task_force(terms.J_flat, tau_ct, terms.tau_null, q[2])
+        next_upsilon = (
+            upsilon_update(upsilon, self._gamma, self._kappa, self._h, tau_ct, mu_dot, terms.Lambda_flat, terms.eta, S)
+            if self._estimator else upsilon
+        )
+        next_state = posture_integral_update(posture, q, self._q_nominal, self._h, self._posture_limit) + next_integral + next_upsilon
+        value.set_value((wrench, torques, [*tau_ct, *S, *tau_dis], next_state))
+
+    def _update(self, context, discrete_state):
+        discrete_state.get_mutable_vector(self._state).SetFromVector(self._cache.Eval(context)[3])

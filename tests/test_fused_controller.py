@@ -1,0 +1,32 @@
+"""The fused controller is the block diagram's controller, sample for sample."""
+
+import numpy as np
+import pytest
+
+from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.simulate import advance, build_simulation, timeseries
+
+
+def series_for(law, implementation, *overrides):
+    scenario = apply_overrides(load_scenario("paper"), ["duration=4", f"controller.implementation={implementation}", *overrides])
+    sim = build_simulation(scenario, controller=law)
+    advance(sim, scenario.duration)
+    return sim, timeseries(sim)
+
+
+@pytest.mark.parametrize("law", ["proposed", "nl-pid", "l-pid"])
+def test_fused_outputs_are_bit_identical_to_the_blocks(law):
+    # Every effect on (paper scenario: noise, lags, current, disturbance, model error).
+    _, blocks = series_for(law, "blocks")
+    sim, fused = series_for(law, "fused")
+    assert set(blocks) == set(fused)
+    for name in blocks:
+        np.testing.assert_array_equal(fused[name], blocks[name], err_msg=name)
+    assert sim.diagram.GetSubsystemByName(f"controller_{law.replace('-', '_')}_fused").calls > 0
+
+
+def test_fused_without_estimator_matches_too():
+    _, blocks = series_for("proposed", "blocks", "controller.estimator.enabled=false")
+    _, fused = series_for("proposed", "fused", "controller.estimator.enabled=false")
+    np.testing.assert_array_equal(fused["tau_ct"], blocks["tau_ct"])
+    assert np.all(fused["tau_dis_hat"] == 0.0)
