@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
 import pathlib
 import platform
 
 
 def machine_info() -> dict:
-    return {"python": platform.python_version(), "processor": platform.processor() or platform.machine()}
+    return {"python": platform.python_version(), "processor": platform.processor() or platform.machine(), "cpus": os.cpu_count()}
 
 
 def save_and_print(result: dict, out) -> None:

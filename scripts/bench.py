@@ -18,8 +18,8 @@ from auvms_drake.simulate import advance, build_simulation
 from auvms_drake.task_space import task_terms
 
 
-def closed_loop(duration, controller):
-    scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}"])
+def closed_loop(duration, controller, implementation):
+    scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}", f"controller.implementation={implementation}"])
     sim = build_simulation(scenario, controller=controller)
     wall = advance(sim, duration)
     integrator = sim.simulator.get_integrator()
@@ -59,19 +59,26 @@ def main():
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--duration", type=float, default=180.0)
     parser.add_argument("--controller", default="proposed")
+    parser.add_argument("--implementation", default="blocks,fused", help="controller.implementation values to time")
     parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench.json"))
     args = parser.parse_args()
-    runs = [closed_loop(args.duration, args.controller) for _ in range(args.repeat)]
-    best = min(runs, key=lambda r: r["wall_time_s"])
+    timings = {}
+    for implementation in args.implementation.split(","):
+        # Interleaved repeats would be fairer on a drifting machine; sequential keeps it simple.
+        runs = [closed_loop(args.duration, args.controller, implementation) for _ in range(args.repeat)]
+        best = min(runs, key=lambda r: r["wall_time_s"])
+        timings[implementation] = {
+            "wall_time_s_best": best["wall_time_s"],
+            "wall_time_s_all": [r["wall_time_s"] for r in runs],
+            "realtime_factor": args.duration / best["wall_time_s"],
+            "steps": best["steps"],
+            "python_system_calls": best["python_system_calls"],
+        }
     result = {
         "benchmark": f"paper scenario, {args.controller} controller, every effect on",
         "simulated_s": args.duration,
-        "wall_time_s_best": best["wall_time_s"],
-        "wall_time_s_all": [r["wall_time_s"] for r in runs],
-        "realtime_factor": args.duration / best["wall_time_s"],
+        "implementations": timings,
         "target_realtime_factor": 45.0,
-        "steps": best["steps"],
-        "python_system_calls": best["python_system_calls"],
         "fuzzy_inference_us_per_call": fuzzy_call_us(),
         "controller_arithmetic_us_per_sample": controller_arithmetic_us(),
         "target_fuzzy_us_per_call": 10.0,
