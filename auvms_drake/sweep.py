@@ -189,6 +189,14 @@ def sensitivity_lines(rows, params_keys) -> list[str]:
     return lines
 
 
+def moving_rms(t, x, window: float) -> np.ndarray:
+    """sqrt of the mean of x^2 over the trailing `window` seconds (fewer at the start)."""
+    x2 = np.concatenate([[0.0], np.cumsum(np.asarray(x) ** 2)])
+    start = np.searchsorted(t, t - window, side="left")
+    n = np.arange(1, len(t) + 1) - start
+    return np.sqrt((x2[1:] - x2[start]) / n)
+
+
 def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     """fig_sweep_error_norm.png (||e(t)|| per value, one panel per controller, like the
     paper's Figs. 14-16) and fig_sweep_summary.png (RMS and max against the parameter)."""
@@ -213,14 +221,16 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
                 continue
             i = values.index(json.dumps(r["labels"][key]))
             label = f"{key.split('.')[-1]} = {r['labels'][key]}" + "".join(f", {o.split('.')[-1]} = {r['labels'][o]}" for o in others)
-            ax.semilogy(series["t"], np.maximum(series["error_norm"], 1e-6), color=cmap(i / max(1, len(values) - 1)), lw=0.9, label=label)
+            color = cmap(i / max(1, len(values) - 1))
+            ax.semilogy(series["t"], np.maximum(series["error_norm"], 1e-6), color=color, lw=0.5, alpha=0.3)
+            ax.semilogy(series["t"], moving_rms(series["t"], series["error_norm"], 2.0), color=color, lw=1.6, label=label)
         ax.set_title(controller)
         ax.set_ylim(bottom=1e-5)  # ||e(0)|| = 0 would pull the axis to the clamp
         ax.set_xlabel("t (s)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0][0].set_ylabel("||mu_d - mu|| (m, log scale)")
-    axes[0][-1].legend(fontsize=7, loc="upper right")
-    fig.suptitle(f"Norm of the task-space error for each {key}")
+    axes[0][-1].legend(fontsize=7, loc="lower left", ncol=3)  # the band below 1e-4 m is empty
+    fig.suptitle(f"Norm of the task-space error for each {key} (faint: samples; bold: RMS over 2 s)")
     fig.tight_layout()
     paths = [_save(fig, out / "fig_sweep_error_norm.png")]
 

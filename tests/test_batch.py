@@ -196,3 +196,14 @@ def test_a_dead_worker_costs_only_its_run(tmp_path):
     assert len(status) == 4 and status.count("failed") == 1 and status.count("ok") == 3, status
     dead = next(r for r in result["records"] if r["status"] == "failed")
     assert "worker process died" in dead["error"]
+
+
+def test_moving_rms_of_the_sweep_figures():
+    from auvms_drake.sweep import moving_rms
+
+    t = np.arange(0.0, 20.0, 0.01)
+    assert np.allclose(moving_rms(t, np.full_like(t, 3.0), 2.0), 3.0)
+    # a whole number of periods of a sine in the window: RMS 1/sqrt(2)
+    assert moving_rms(t, np.sin(2 * np.pi * t), 2.0)[-1] == pytest.approx(1 / np.sqrt(2), rel=5e-3)
+    step = moving_rms(t, (t >= 10.0).astype(float), 2.0)
+    assert step[np.searchsorted(t, 11.0)] == pytest.approx(np.sqrt(0.5), abs=0.01)  # half the window past the step
