@@ -5,6 +5,7 @@ pickles to any worker, which builds its own Drake diagram (`run_one`). The paren
 writes the output folder:
 
     OUT/batch.json       the batch's manifest (run ids, controllers, labels, scenario hashes)
+    OUT/scenario.yaml    the scenario the batch was made from (rerun any run from it)
     OUT/results.jsonl    one JSON record per finished run, appended and fsync'ed as each
                          run ends; a run that diverges or raises is recorded with its error
     OUT/runs/ID.npz      the run's task-error norm ||mu_d - mu|| over time (written before
@@ -30,10 +31,12 @@ import traceback
 
 import numpy as np
 
+from auvms_drake.outputs import write_atomically
 from auvms_drake.progress import Progress
 
 RESULTS = "results.jsonl"
 MANIFEST = "batch.json"
+SCENARIO = "scenario.yaml"
 # The error-norm series kept per run: every 10th logged sample (0.1 s at the default
 # 100 Hz log), enough for the sweep figures and small enough for 1000-run batches.
 SERIES_DECIMATION = 10
@@ -244,8 +247,9 @@ def _check_folder(out: pathlib.Path, manifest: dict, resume: bool) -> dict[str, 
 
 
 def execute(specs, out, kind: str, workers: int = 0, scheduler=None, resume: bool = False,
-            retry_failed: bool = False, progress: bool = True) -> list[dict]:
-    """Runs every spec not already recorded in OUT; returns all records in spec order."""
+            retry_failed: bool = False, progress: bool = True, scenario_yaml: str | None = None) -> list[dict]:
+    """Runs every spec not already recorded in OUT; returns all records in spec order.
+    `scenario_yaml`, the scenario the specs were made from, is kept as OUT/scenario.yaml."""
     ids = [s.run_id for s in specs]
     if len(set(ids)) != len(ids):
         raise BatchError("run ids in a batch must be unique")
@@ -253,9 +257,9 @@ def execute(specs, out, kind: str, workers: int = 0, scheduler=None, resume: boo
     out.mkdir(parents=True, exist_ok=True)
     manifest = {"kind": kind, "runs": [s.manifest_entry() for s in specs]}
     existing = _check_folder(out, manifest, resume)
-    tmp = out / f".{MANIFEST}.tmp"
-    tmp.write_text(json.dumps(manifest, indent=1, sort_keys=True) + "\n")
-    os.replace(tmp, out / MANIFEST)
+    write_atomically(out / MANIFEST, lambda f: f.write(json.dumps(manifest, indent=1, sort_keys=True) + "\n"))
+    if scenario_yaml is not None:
+        write_atomically(out / SCENARIO, lambda f: f.write(scenario_yaml))
 
     def finished(spec):
         record = existing.get(spec.run_id)

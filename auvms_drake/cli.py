@@ -133,20 +133,30 @@ def _controllers(text, default) -> list[str]:
 
 
 def _run_batch(args, scenario, specs, kind):
-    from auvms_drake.batch import execute
+    from auvms_drake.batch import RESULTS, SCENARIO, execute, read_results
+    from auvms_drake.scenario_io import scenario_from_yaml
 
+    if args.summarize:  # no runs: rebuild the summary from what OUT holds
+        out = pathlib.Path(args.out)
+        records = list(read_results(out / RESULTS).values())
+        if not records:
+            raise ScenarioError(f"--summarize: {out / RESULTS} holds no runs")
+        if (out / SCENARIO).exists():
+            scenario = scenario_from_yaml((out / SCENARIO).read_text(), str(out / SCENARIO))
+        print(f"{kind}: summarizing the {len(records)} runs recorded in {out}")
+        return records, scenario
     workers = args.workers if args.workers is not None else scenario.batch.workers
     scheduler = args.scheduler if args.scheduler is not None else scenario.batch.scheduler
     try:
         records = execute(specs, args.out, kind, workers=workers, scheduler=scheduler or None, resume=args.resume,
-                          retry_failed=args.retry_failed, progress=not args.quiet)
+                          retry_failed=args.retry_failed, progress=not args.quiet, scenario_yaml=dump_scenario(scenario))
     except KeyboardInterrupt:
         print(f"auvms: interrupted; finished runs are in {args.out}/results.jsonl: rerun with --resume", file=sys.stderr)
         raise SystemExit(130) from None
     failed = [r for r in records if r["status"] != "ok"]
     print(f"{kind}: {len(records) - len(failed)} of {len(specs)} runs ok, {len(failed)} failed" + (
         "".join(f"\n  {r['run_id']}: {r['status']}: {r.get('error', '')}" for r in failed[:10])))
-    return records
+    return records, scenario
 
 
 def cmd_sweep(args) -> int:
@@ -156,7 +166,7 @@ def cmd_sweep(args) -> int:
     params = (PRESETS[args.preset] if args.preset else []) + list(args.param or [])
     controllers = _controllers(args.controllers, PRESET_CONTROLLERS if args.preset else ("proposed",))
     specs = sweep_specs(scenario, params, controllers)
-    records = _run_batch(args, scenario, specs, "sweep")
+    records, _ = _run_batch(args, scenario, specs, "sweep")
     write_summary(records, args.out, [parse_param(p, scenario)[0] for p in params])
     print(f"table in {args.out}/sweep.md, figures fig_sweep_*.png")
     return 0
@@ -168,8 +178,8 @@ def cmd_montecarlo(args) -> int:
     scenario = _resolved_scenario(args)
     controllers = _controllers(args.controllers, CONTROLLERS[:-1])
     specs = montecarlo_specs(scenario, controllers, args.runs)
-    records = _run_batch(args, scenario, specs, "montecarlo")
-    write_summary(records, args.out)
+    records, batch_scenario = _run_batch(args, scenario, specs, "montecarlo")
+    write_summary(records, args.out, batch_scenario)
     print(f"summary in {args.out}/montecarlo.md, figures fig_mc_*.png")
     return 0
 
@@ -230,6 +240,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--resume", action="store_true", help="continue the batch in --out, skipping finished runs")
         p.add_argument("--retry-failed", action="store_true", help="with --resume, also rerun runs that failed")
         p.add_argument("--quiet", action="store_true", help="no progress line")
+        p.add_argument("--summarize", action="store_true", help="run nothing: rewrite the summary from the runs in --out")
 
     sw = sub.add_parser("sweep", help="vary scenario values over a grid (the paper's Figs. 14-16)")
     batch_args(sw, "out/sweep")

@@ -21,11 +21,14 @@ def body_velocities(series):
     return c * xd + s * yd, -s * xd + c * yd, series["v"][:, 2]
 
 
-def _save(fig, path):
+def save_figure(fig, path) -> pathlib.Path:
+    """PNG at 110 dpi, written atomically (a reader never sees half a file); closes fig."""
+    from auvms_drake.outputs import write_atomically
+
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=110), binary=True)
     plt.close(fig)
-    return path
+    return pathlib.Path(path)
 
 
 def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
@@ -42,14 +45,14 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
     ax[1].plot(t, np.linalg.norm(series["thrust"], axis=1), color=COLORS.get(label))
     ax[1].set_ylabel("||thrust|| (N)")
     ax[1].set_xlabel("t (s)")
-    written.append(_save(fig, d / "fig08_control_input.png"))
+    written.append(save_figure(fig, d / "fig08_control_input.png"))
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.plot(t, 1000 * np.linalg.norm(err, axis=1), color=COLORS.get(label))
     ax.set_ylabel("||mu_d - mu|| (mm)")
     ax.set_xlabel("t (s)")
     ax.set_title(f"Fig. 9 - norm of task-space error ({label})")
-    written.append(_save(fig, d / "fig09_error_norm.png"))
+    written.append(save_figure(fig, d / "fig09_error_norm.png"))
 
     u, v, r = body_velocities(series)
     fig, ax = plt.subplots(3, 2, figsize=(9, 6), sharex=True)
@@ -63,7 +66,7 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
     ax[-1, 0].set_xlabel("t (s)")
     ax[-1, 1].set_xlabel("t (s)")
     fig.suptitle(f"Fig. 10 - vehicle motion ({label})")
-    written.append(_save(fig, d / "fig10_vehicle_motion.png"))
+    written.append(save_figure(fig, d / "fig10_vehicle_motion.png"))
 
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.plot(t, np.degrees(series["q"][:, 3]), label="theta1")
@@ -72,7 +75,7 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
     ax.set_xlabel("t (s)")
     ax.legend()
     ax.set_title(f"Fig. 11 - joint angles ({label})")
-    written.append(_save(fig, d / "fig11_joint_angles.png"))
+    written.append(save_figure(fig, d / "fig11_joint_angles.png"))
 
     fig, ax = plt.subplots(2, 2, figsize=(9, 5), sharex=True)
     for k, axis in enumerate("xy"):
@@ -84,7 +87,7 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
         ax[1, k].set_xlabel("t (s)")
     ax[0, 0].legend()
     fig.suptitle(f"Fig. 12 - task-space positions and errors ({label})")
-    written.append(_save(fig, d / "fig12_task_space.png"))
+    written.append(save_figure(fig, d / "fig12_task_space.png"))
 
     fig, ax = plt.subplots(figsize=(5.5, 5.5))
     ax.plot(series["ee_desired"][:, 0], series["ee_desired"][:, 1], "k--", label="desired")
@@ -94,7 +97,7 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
     ax.set_ylabel("y (m)")
     ax.legend()
     ax.set_title("Fig. 13 - end-effector path")
-    written.append(_save(fig, d / "fig13_xy_path.png"))
+    written.append(save_figure(fig, d / "fig13_xy_path.png"))
     return written
 
 
@@ -117,7 +120,7 @@ def overlay_figures(runs: dict, directory) -> list[pathlib.Path]:
         ax.set_xlabel("t (s)")
         ax.legend()
         ax.set_title(title)
-        written.append(_save(fig, d / filename))
+        written.append(save_figure(fig, d / filename))
 
     fig, ax = plt.subplots(figsize=(6, 6))
     first = next(iter(runs.values()))
@@ -129,5 +132,5 @@ def overlay_figures(runs: dict, directory) -> list[pathlib.Path]:
     ax.set_ylabel("y (m)")
     ax.legend()
     ax.set_title("End-effector paths (cf. Fig. 13)")
-    written.append(_save(fig, d / "overlay_xy_path.png"))
+    written.append(save_figure(fig, d / "overlay_xy_path.png"))
     return written

@@ -23,10 +23,11 @@ import pathlib
 import numpy as np
 
 from auvms_drake.batch import RunSpec, controllers_of, load_series
+from auvms_drake.figures import save_figure
 from auvms_drake.outputs import write_atomically
 from auvms_drake.scenario import ConstantCurrent, Scenario
 from auvms_drake.scenario_io import ScenarioError, dump_scenario, validate
-from auvms_drake.statistics import paired, summarize
+from auvms_drake.statistics import moving_rms, paired, summarize
 from auvms_drake.task_space import UNCERTAIN_PARAMETERS
 
 STREAM = 7
@@ -112,15 +113,22 @@ def _by_draw(records, controller, group, axis, metric, draws) -> np.ndarray:
     return np.array([values.get(d, math.nan) for d in draws])
 
 
+# A run counts as saturated when the allocator scaled the wrench down in more than this
+# share of its samples: the conditions then exceed the thrusters' authority.
+SATURATED_SHARE = 0.01
+
+
 def summary(records) -> dict:
     controllers = controllers_of(records)
     draws = sorted({r["labels"]["draw"] for r in records})
     out = {"runs": len(records), "draws": len(draws), "controllers": {}, "paired": {}}
     for c in controllers:
         mine = [r for r in records if r["controller"] == c]
+        saturated = [r for r in mine if r["status"] == "ok" and r["metrics"]["saturated_fraction"] > SATURATED_SHARE]
         out["controllers"][c] = {
             "ok": sum(r["status"] == "ok" for r in mine),
             "failed": [{"run_id": r["run_id"], "status": r["status"], "error": r.get("error", "")} for r in mine if r["status"] != "ok"],
+            "saturated": [{"run_id": r["run_id"], "saturated_fraction": r["metrics"]["saturated_fraction"], **r["labels"]} for r in saturated],
             "metrics": {label: summarize(_by_draw(records, c, g, a, m, draws)) for label, g, a, m in METRICS},
         }
     for i, a in enumerate(controllers):
@@ -132,7 +140,7 @@ def summary(records) -> dict:
     return out
 
 
-def _fmt(s: dict) -> str:
+def _mean_ci(s: dict) -> str:
     if not s.get("n"):
         return "-"
     if "std" not in s:
@@ -140,35 +148,98 @@ def _fmt(s: dict) -> str:
     return f"{1000 * s['mean']:.3f} ± {1000 * s['std']:.3f} [{1000 * s['ci_low']:.3f}, {1000 * s['ci_high']:.3f}]"
 
 
-def write_summary(records, out) -> list[pathlib.Path]:
-    """montecarlo.json, .md, .csv and the figures, each written atomically."""
+def _quartiles(s: dict) -> str:
+    if not s.get("n"):
+        return "-"
+    return f"{1000 * s['median']:.3f} [{1000 * s['q25']:.3f}, {1000 * s['q75']:.3f}]"
+
+
+def _table(stats_by_column: dict, cell) -> list[str]:
+    columns = list(stats_by_column)
+    lines = ["| metric | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns)]
+    for label, *_ in METRICS:
+        lines.append(f"| {label} | " + " | ".join(cell(stats_by_column[c][label]) for c in columns) + " |")
+    return lines
+
+
+SENSITIVITY_METRIC = ("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms")
+
+
+def _ranks(x: np.ndarray) -> np.ndarray:
+    return np.argsort(np.argsort(x)).astype(float)
+
+
+def sensitivity(records, scenario: Scenario, top: int = 6) -> dict:
+    """Per controller, the drawn variables most rank-correlated (Spearman) with the
+    settled error: which random condition explains the spread. The hull keeps heading
+    ~0, so the current is also split into its along-hull and cross-hull parts."""
+    label, g, a, m = SENSITIVITY_METRIC
+    draws = sorted({r["labels"]["draw"] for r in records})
+    variables = {}
+    for i in draws:
+        d = draw(scenario, i)
+        angle = math.radians(d["current_direction_deg"])
+        row = {f"model factor {k}": v for k, v in d["uncertainty_factors"].items()}
+        row.update({"current speed": d["current_speed"], "current along hull": d["current_speed"] * abs(math.cos(angle)),
+                    "current across hull": d["current_speed"] * abs(math.sin(angle)), "disturbance scale": d["disturbance_scale"]})
+        for k, v in row.items():
+            variables.setdefault(k, []).append(v)
+    out = {}
+    for c in controllers_of(records):
+        y = _by_draw(records, c, g, a, m, draws)
+        keep = np.isfinite(y)
+        if keep.sum() < 3:
+            continue
+        ry = _ranks(y[keep])
+        rho = {k: float(np.corrcoef(_ranks(np.asarray(v)[keep]), ry)[0, 1]) for k, v in variables.items()}
+        out[c] = dict(sorted(rho.items(), key=lambda kv: -abs(kv[1]))[:top])
+    return out
+
+
+def write_summary(records, out, scenario: Scenario | None = None) -> list[pathlib.Path]:
+    """montecarlo.json, .md, .csv and the figures, each written atomically. With the
+    batch's scenario, also which drawn conditions explain the spread."""
     out = pathlib.Path(out)
     records = sorted(records, key=lambda r: r["run_id"])
     stats = summary(records)
+    if scenario is not None:
+        stats["sensitivity"] = {"metric": SENSITIVITY_METRIC[0], "spearman_rho": sensitivity(records, scenario)}
     written = [write_atomically(out / "montecarlo.json", lambda f: json.dump(stats, f, indent=1))]
-    controllers = list(stats["controllers"])
+    per_controller = {c: s["metrics"] for c, s in stats["controllers"].items()}
     lines = [
-        f"# Monte Carlo: {stats['draws']} random conditions x {len(controllers)} controllers",
+        f"# Monte Carlo: {stats['draws']} random conditions x {len(per_controller)} controllers",
         "",
-        "Task-space error in mm: mean ± std [95 % confidence interval of the mean]; "
-        + ", ".join(f"{c}: {s['ok']} runs finished" for c, s in stats["controllers"].items()) + ".",
+        "Runs finished: " + ", ".join(f"{c} {s['ok']}" for c, s in stats["controllers"].items()) + ".",
         "",
-        "| metric | " + " | ".join(controllers) + " |",
-        "|---|" + "---|" * len(controllers),
+        "Task-space error in mm, median [quartiles 25 %, 75 %]:",
+        "",
+        *_table(per_controller, _quartiles),
+        "",
+        "Mean ± standard deviation [95 % confidence interval of the mean] (sensitive to the saturated draws below):",
+        "",
+        *_table(per_controller, _mean_ci),
     ]
-    for label, *_ in METRICS:
-        lines.append(f"| {label} | " + " | ".join(_fmt(stats["controllers"][c]["metrics"][label]) for c in controllers) + " |")
-    pairs = list(stats["paired"])
-    if pairs:
-        lines += ["", "Paired differences A - B over the same draws, mm (negative: A has less error), "
-                  "and the share of draws in which A has less error:", "",
-                  "| metric | " + " | ".join(pairs) + " |", "|---|" + "---|" * len(pairs)]
-        for label, *_ in METRICS:
-            cells = []
-            for pair in pairs:
-                p = stats["paired"][pair][label]
-                cells.append(f"{_fmt(p)}; A wins {100 * p.get('fraction_a_lower', math.nan):.0f} %")
-            lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    by_draw = {}
+    for c, s in stats["controllers"].items():
+        for r in s["saturated"]:
+            by_draw.setdefault(r["draw"], (r, []))[1].append(f"{c} {100 * r['saturated_fraction']:.0f} %")
+    if by_draw:
+        lines += ["", f"Draws in which the thrust allocator scaled the wrench down in more than {100 * SATURATED_SHARE:g} % of the samples "
+                  "(the conditions exceed the thrusters' authority):", ""]
+        for draw_index, (r, shares) in sorted(by_draw.items()):
+            lines.append(f"- draw {draw_index}: current {r['current_speed']:.3f} m/s towards {r['current_direction_deg']:.0f} deg, "
+                         f"disturbance x {r['disturbance_scale']:.2f}; saturated: {', '.join(shares)} of the time")
+    if stats["paired"]:
+        lines += ["", "Paired differences A - B over the same draws, mm (negative: A has less error): median [quartiles], "
+                  "and the share of draws in which A has less error:", ""]
+        lines += _table(stats["paired"], lambda p: f"{_quartiles(p)}; A wins {100 * p.get('fraction_a_lower', math.nan):.0f} %")
+        lines += ["", "The same as mean ± std [95 % confidence interval]:", ""]
+        lines += _table(stats["paired"], _mean_ci)
+    if stats.get("sensitivity"):
+        lines += ["", f"What explains the spread: Spearman rank correlation of {SENSITIVITY_METRIC[0]} with each drawn "
+                  "variable, the strongest first (for 100 draws |rho| > 0.2 is beyond chance at 95 %; among ~30 variables one or two pass that by chance):", ""]
+        for c, rho in stats["sensitivity"]["spearman_rho"].items():
+            lines.append(f"- {c}: " + ", ".join(f"{k} {v:+.2f}" for k, v in rho.items()))
     failed = [f for s in stats["controllers"].values() for f in s["failed"]]
     if failed:
         lines += ["", "Runs that did not finish:", ""] + [f"- {f['run_id']}: {f['status']}: {f['error']}" for f in failed]
@@ -189,12 +260,7 @@ def write_summary(records, out) -> list[pathlib.Path]:
 
 
 def figures(records, out) -> list[pathlib.Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from auvms_drake.sweep import _save
 
     out = pathlib.Path(out)
     controllers = controllers_of(records)
@@ -208,12 +274,16 @@ def figures(records, out) -> list[pathlib.Path]:
         ax.set_xticks(range(1, len(controllers) + 1), controllers)
         for k, d in enumerate(data):
             ax.plot(k + 1 + jitter, d, ".", ms=3, alpha=0.5)
+        if any(np.isfinite(d).any() for d in data):
+            ax.set_yscale("log")  # a few saturated draws are a hundred times the rest
+        else:
+            ax.text(0.5, 0.5, "no finished run has this metric", transform=ax.transAxes, ha="center")
         ax.set_title(label)
-        ax.set_ylabel("mm")
-        ax.grid(True, axis="y", alpha=0.3)
+        ax.set_ylabel("mm (log)")
+        ax.grid(True, axis="y", which="both", alpha=0.3)
     fig.suptitle(f"Task-space error over {len(draws)} random conditions (boxes: quartiles; dots: runs)")
     fig.tight_layout()
-    paths = [_save(fig, out / "fig_mc_distributions.png")]
+    paths = [save_figure(fig, out / "fig_mc_distributions.png")]
 
     pairs = [(a, b) for i, a in enumerate(controllers) for b in controllers[i + 1:]]
     if pairs:
@@ -224,16 +294,21 @@ def figures(records, out) -> list[pathlib.Path]:
                 d = 1000 * (_by_draw(records, a, g, ax_, m, draws) - _by_draw(records, b, g, ax_, m, draws))
                 shown[label] = d[np.isfinite(d)]
             values = np.concatenate(list(shown.values()))
-            bins = np.histogram_bin_edges(values, bins=25) if values.size else 10  # shared, so bars compare
+            # The view spans the 2-98 % range: a saturated draw 100x the rest would squash the others.
+            lo, hi = np.percentile(values, [2, 98]) if values.size else (-1.0, 1.0)
+            pad = 0.1 * (hi - lo) or 0.1
+            bins = np.linspace(min(lo, 0.0) - pad, max(hi, 0.0) + pad, 30)  # shared, so bars compare
             for label, d in shown.items():
-                ax.hist(d, bins=bins, alpha=0.6, label=label)
+                outside = int(np.sum((d < bins[0]) | (d > bins[-1])))
+                ax.hist(np.clip(d, bins[0], bins[-1]), bins=bins, alpha=0.6,
+                        label=label + (f" ({outside} beyond the view, at its edges)" if outside else ""))
             ax.set_ylabel("draws")
             ax.axvline(0, color="k", lw=0.8)
             ax.set_title(f"{a} - {b}")
             ax.set_xlabel("paired difference (mm); < 0: first is better")
             ax.legend(fontsize=7)
         fig.tight_layout()
-        paths.append(_save(fig, out / "fig_mc_paired.png"))
+        paths.append(save_figure(fig, out / "fig_mc_paired.png"))
 
     fig, ax = plt.subplots(figsize=(8, 4))
     for c in controllers:
@@ -242,15 +317,14 @@ def figures(records, out) -> list[pathlib.Path]:
         if not curves:
             continue
         n = min(len(s["t"]) for s in curves)
-        stack = np.array([s["error_norm"][:n] for s in curves]) * 1000
         t = curves[0]["t"][:n]
+        stack = np.array([moving_rms(t, s["error_norm"][:n], 2.0) for s in curves]) * 1000
         line, = ax.semilogy(t, np.median(stack, axis=0), label=f"{c} (median)")
         ax.fill_between(t, np.percentile(stack, 5, axis=0), np.percentile(stack, 95, axis=0), color=line.get_color(), alpha=0.2)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("||mu_d - mu|| (mm, log)")
-    ax.set_title("Task-space error norm: median and 5-95 % band over the draws")
+    ax.set_title("Task-space error norm (RMS over 2 s): median and 5-95 % band over the draws")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    paths.append(_save(fig, out / "fig_mc_error_norm.png"))
+    ax.legend(ncol=3, loc="lower center", fontsize=8)
+    paths.append(save_figure(fig, out / "fig_mc_error_norm.png"))
     return paths

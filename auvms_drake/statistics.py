@@ -3,6 +3,7 @@
     summarize(x)            n, mean, std (ddof 1), 95 % confidence interval of the mean
     paired(a, b)            the same for d = a - b over common draws, plus P(a < b)
     t_quantile(p, df)       Student's t quantile, by bisection on the exact CDF
+    moving_rms(t, x, w)     trailing-window RMS, for readable plots of noisy error norms
 
 The confidence interval is mean +/- t_{0.975, n-1} std / sqrt(n): Student's t because a
 batch of 10 runs is not large enough for 1.96; for 100 runs the two differ by 1 %.
@@ -74,14 +75,15 @@ def t_quantile(p: float, df: float) -> float:
 
 
 def summarize(values, confidence: float = 0.95) -> dict:
-    """n, mean, std, min, median, max and the confidence interval of the mean."""
+    """n, mean, std, min, quartiles, max and the confidence interval of the mean."""
     x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
     n = int(x.size)
     if n == 0:
         return {"n": 0}
     mean = float(x.mean())
-    out = {"n": n, "mean": mean, "min": float(x.min()), "median": float(np.median(x)), "max": float(x.max())}
+    q25, median, q75 = (float(v) for v in np.percentile(x, [25, 50, 75]))
+    out = {"n": n, "mean": mean, "min": float(x.min()), "q25": q25, "median": median, "q75": q75, "max": float(x.max())}
     if n >= 2:
         std = float(x.std(ddof=1))
         half = t_quantile(0.5 + confidence / 2, n - 1) * std / math.sqrt(n)
@@ -99,3 +101,11 @@ def paired(a, b, confidence: float = 0.95) -> dict:
     if d.size:
         out["fraction_a_lower"] = float(np.mean(d < 0))
     return out
+
+
+def moving_rms(t, x, window: float) -> np.ndarray:
+    """sqrt of the mean of x^2 over the trailing `window` seconds (fewer at the start)."""
+    x2 = np.concatenate([[0.0], np.cumsum(np.asarray(x) ** 2)])
+    start = np.searchsorted(t, t - window, side="left")
+    n = np.arange(1, len(t) + 1) - start
+    return np.sqrt((x2[1:] - x2[start]) / n)

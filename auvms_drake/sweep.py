@@ -24,6 +24,8 @@ import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
 from auvms_drake.batch import RunSpec, controllers_of, load_series
+from auvms_drake.figures import save_figure
+from auvms_drake.statistics import moving_rms
 from auvms_drake.outputs import write_atomically
 from auvms_drake.scenario import Scenario
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, dump_scenario
@@ -189,20 +191,9 @@ def sensitivity_lines(rows, params_keys) -> list[str]:
     return lines
 
 
-def moving_rms(t, x, window: float) -> np.ndarray:
-    """sqrt of the mean of x^2 over the trailing `window` seconds (fewer at the start)."""
-    x2 = np.concatenate([[0.0], np.cumsum(np.asarray(x) ** 2)])
-    start = np.searchsorted(t, t - window, side="left")
-    n = np.arange(1, len(t) + 1) - start
-    return np.sqrt((x2[1:] - x2[start]) / n)
-
-
 def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     """fig_sweep_error_norm.png (||e(t)|| per value, one panel per controller, like the
     paper's Figs. 14-16) and fig_sweep_summary.png (RMS and max against the parameter)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     out = pathlib.Path(out)
@@ -232,7 +223,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     axes[0][-1].legend(fontsize=7, loc="lower left", ncol=3)  # the band below 1e-4 m is empty
     fig.suptitle(f"Norm of the task-space error for each {key} (faint: samples; bold: RMS over 2 s)")
     fig.tight_layout()
-    paths = [_save(fig, out / "fig_sweep_error_norm.png")]
+    paths = [save_figure(fig, out / "fig_sweep_error_norm.png")]
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     panels = (("norm", "rms", "RMS ‖e‖, whole run"), ("norm", "max_error", "max ‖e‖, whole run"),
@@ -258,13 +249,5 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     axes[0][0].legend(fontsize=8)
     fig.suptitle(f"Sensitivity to {key} (missing points: runs that failed)")
     fig.tight_layout()
-    paths.append(_save(fig, out / "fig_sweep_summary.png"))
+    paths.append(save_figure(fig, out / "fig_sweep_summary.png"))
     return paths
-
-
-def _save(fig, path):
-    import matplotlib.pyplot as plt
-
-    write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=110), binary=True)
-    plt.close(fig)
-    return path

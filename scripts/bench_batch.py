@@ -1,12 +1,12 @@
 """Benchmark: batch throughput (runs per minute) with 1 and 2 local workers.
 
-Runs the same small Monte Carlo batch (default 8 draws of the paper scenario, proposed
+Runs the same small Monte Carlo batch (default 16 draws of the paper scenario, proposed
 controller, 60 s each) on the local process pool with each worker count, from pool start
 to the last record written, and prints and saves JSON (default
 scripts/results/bench_batch.json) with runs/min and the speed-up. Target (issue 4):
 >= 1.8x with 2 workers on the 2-core machine.
 
-    python scripts/bench_batch.py [--runs 8] [--duration 60] [--workers 1,2] [--out FILE]
+    python scripts/bench_batch.py [--runs 16] [--duration 60] [--workers 1,2] [--out FILE]
 """
 
 import argparse
@@ -33,7 +33,7 @@ def throughput(specs, workers):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--runs", type=int, default=8)
+    parser.add_argument("--runs", type=int, default=16)
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--workers", default="1,2")
     parser.add_argument("--controller", default="proposed")

@@ -199,7 +199,7 @@ def test_a_dead_worker_costs_only_its_run(tmp_path):
 
 
 def test_moving_rms_of_the_sweep_figures():
-    from auvms_drake.sweep import moving_rms
+    from auvms_drake.statistics import moving_rms
 
     t = np.arange(0.0, 20.0, 0.01)
     assert np.allclose(moving_rms(t, np.full_like(t, 3.0), 2.0), 3.0)
