@@ -241,7 +241,8 @@ def _check_folder(out: pathlib.Path, manifest: dict, resume: bool) -> dict[str, 
             old_ids = {r["run_id"]: r for r in old.get("runs", [])}
             for entry in manifest["runs"]:
                 if old_ids.get(entry["run_id"]) != entry:
-                    raise BatchError(f"--resume: run '{entry['run_id']}' differs from the batch in {out} (same command and scenario needed)")
+                    raise BatchError(f"--resume: run '{entry['run_id']}' differs from the batch in {out} "
+                                     "(same command, scenario and auvms-drake version needed; --summarize rebuilds the summary alone)")
             raise BatchError(f"--resume: the batch in {out} has other runs than this command")
     return existing
 
