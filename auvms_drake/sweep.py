@@ -57,9 +57,12 @@ def _split_top_level(text: str) -> list[str]:
 def _current_value(scenario: Scenario, key: str):
     node = scenario
     for part in key.split("."):
-        if not hasattr(node, part):
+        if isinstance(node, dict):  # e.g. controller.uncertainty_factors.coulomb: any entry
+            node = node.get(part)
+        elif hasattr(node, part):
+            node = getattr(node, part)
+        else:
             raise ScenarioError(f"--param '{key}': unknown scenario key")
-        node = getattr(node, part)
     return node
 
 

@@ -44,6 +44,9 @@ def test_parse_param_lists_ranges_and_broadcast():
     assert parse_param("controller.Gamma=2:4:3", s) == ("controller.Gamma", [[2.0, 2.0], [3.0, 3.0], [4.0, 4.0]])
     assert parse_param("controller.Lambda=[1, 2],[3, 4]", s) == ("controller.Lambda", [[1, 2], [3, 4]])
     assert parse_param("duration=1.5", s) == ("duration", [1.5])
+    key, values = parse_param("controller.uncertainty_factors.coulomb=0.7,1.3", s)  # a dict entry
+    specs = sweep_specs(s, ["controller.uncertainty_factors.coulomb=1.3"], ["l-pid"])
+    assert values == [0.7, 1.3] and "coulomb: 1.3" in specs[0].scenario_yaml
     with pytest.raises(ScenarioError, match="controller.Kk"):
         parse_param("controller.Kk=1,2", s)
     with pytest.raises(ScenarioError, match="controller.Kc"):  # bad values are caught before any run
