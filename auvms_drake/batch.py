@@ -23,6 +23,7 @@ import concurrent.futures as cf
 import dataclasses
 import hashlib
 import json
+import math
 import multiprocessing
 import os
 import pathlib
@@ -100,6 +101,15 @@ def run_one(spec: RunSpec) -> dict:
         record["traceback"] = traceback.format_exc(limit=4)
     record["run_wall_s"] = time.perf_counter() - start
     return record
+
+
+def record_metric(record, group, metric, axis=None) -> float:
+    """record["metrics"][group][axis][metric] (axis None: no per-axis level), NaN when the
+    run failed or the metric is absent (e.g. `norm_after_5s` of a run shorter than 5 s)."""
+    values = (record.get("metrics") or {}).get(group) or {}
+    if axis is not None:
+        values = values.get(axis) or {}
+    return float(values.get(metric, math.nan))
 
 
 def controllers_of(records) -> list[str]:

@@ -22,7 +22,7 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.batch import RunSpec, controllers_of, load_series
+from auvms_drake.batch import RunSpec, controllers_of, load_series, record_metric
 from auvms_drake.figures import save_figure
 from auvms_drake.outputs import write_atomically
 from auvms_drake.scenario import ConstantCurrent, Scenario
@@ -100,15 +100,8 @@ def montecarlo_specs(scenario: Scenario, controllers, runs: int | None = None) -
 
 
 # ---------------------------------------------------------------- summary
-def _value(record, group, axis, metric) -> float:
-    g = ((record.get("metrics") or {}).get(group)) or {}
-    if axis is not None:
-        g = g.get(axis) or {}
-    return float(g.get(metric, math.nan))
-
-
 def _by_draw(records, controller, group, axis, metric, draws) -> np.ndarray:
-    values = {r["labels"]["draw"]: _value(r, group, axis, metric) for r in records
+    values = {r["labels"]["draw"]: record_metric(r, group, metric, axis) for r in records
               if r["controller"] == controller and r["status"] == "ok"}
     return np.array([values.get(d, math.nan) for d in draws])
 
@@ -252,7 +245,7 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
         w.writerow(["run_id", "controller", "status", *label_keys, *(label for label, *_ in METRICS), "error"])
         for r in records:
             w.writerow([r["run_id"], r["controller"], r["status"], *(r["labels"].get(k) for k in label_keys),
-                        *(f"{_value(r, g, a, m):.6g}" for _, g, a, m in METRICS), r.get("error", "")])
+                        *(f"{record_metric(r, g, m, a):.6g}" for _, g, a, m in METRICS), r.get("error", "")])
 
     written.append(write_atomically(out / "montecarlo.csv", csv_text))
     written += figures(records, out)

@@ -23,7 +23,7 @@ import pathlib
 import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
-from auvms_drake.batch import RunSpec, controllers_of, load_series
+from auvms_drake.batch import RunSpec, controllers_of, load_series, record_metric
 from auvms_drake.figures import save_figure
 from auvms_drake.statistics import moving_rms
 from auvms_drake.outputs import write_atomically
@@ -123,25 +123,17 @@ def sweep_specs(scenario: Scenario, params: list[str], controllers) -> list[RunS
 
 
 # ---------------------------------------------------------------- summary
-def _metric(record, group, metric):
-    m = record.get("metrics") or {}
-    g = m.get(group) or {}
-    return g.get(metric, float("nan"))
-
-
 def _rows(records):
     rows = []
     for r in records:
-        row = {"run_id": r["run_id"], "controller": r["controller"], **{k: _label_value(v) for k, v in r["labels"].items()},
-               "status": r["status"], "error": r.get("error", "")}
-        for group in ("norm", "norm_after_5s", "tracking"):
+        # labels already hold _label_value's form (sweep_specs)
+        row = {"run_id": r["run_id"], "controller": r["controller"], **r["labels"], "status": r["status"], "error": r.get("error", "")}
+        for group in ("norm", "norm_after_5s"):
             for metric in METRICS:
-                if group == "tracking":
-                    for axis in "xy":
-                        t = (r.get("metrics") or {}).get("tracking") or {}
-                        row[f"{axis}_{metric}"] = (t.get(axis) or {}).get(metric, float("nan"))
-                else:
-                    row[f"{group}_{metric}"] = _metric(r, group, metric)
+                row[f"{group}_{metric}"] = record_metric(r, group, metric)
+        for metric in METRICS:
+            for axis in "xy":
+                row[f"{axis}_{metric}"] = record_metric(r, "tracking", metric, axis)
         rows.append(row)
     return rows
 
@@ -237,7 +229,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
             for r in records:
                 if r["controller"] == controller and isinstance(r["labels"][key], (int, float)):
                     tag = ", ".join(f"{o.split('.')[-1]}={r['labels'][o]}" for o in others)
-                    groups.setdefault(tag, []).append((r["labels"][key], _metric(r, group, metric)))
+                    groups.setdefault(tag, []).append((r["labels"][key], record_metric(r, group, metric)))
             for tag, pts in groups.items():
                 if all(math.isnan(y) for _, y in pts):
                     continue  # every run of this curve failed
