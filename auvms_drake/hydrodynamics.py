@@ -57,46 +57,59 @@ class SchurSolver:
 
     def __init__(self, A00, A01, A11, B0, B1, D):
         D00, D01, D02, D11, D12, D22 = D
+        b00, b01, b02 = B0
+        b10, b11, b12 = B1
         det = A00 * A11 - A01 * A01
         i00, i01, i11 = A11 / det, -A01 / det, A00 / det
-        G0 = [i00 * B0[j] + i01 * B1[j] for j in range(3)]  # rows of A^-1 B
-        G1 = [i01 * B0[j] + i11 * B1[j] for j in range(3)]
-        S00 = D00 - (B0[0] * G0[0] + B1[0] * G1[0])
-        S01 = D01 - (B0[0] * G0[1] + B1[0] * G1[1])
-        S02 = D02 - (B0[0] * G0[2] + B1[0] * G1[2])
-        S11 = D11 - (B0[1] * G0[1] + B1[1] * G1[1])
-        S12 = D12 - (B0[1] * G0[2] + B1[1] * G1[2])
-        S22 = D22 - (B0[2] * G0[2] + B1[2] * G1[2])
+        # rows of A^-1 B
+        g00, g01, g02 = i00 * b00 + i01 * b10, i00 * b01 + i01 * b11, i00 * b02 + i01 * b12
+        g10, g11, g12 = i01 * b00 + i11 * b10, i01 * b01 + i11 * b11, i01 * b02 + i11 * b12
+        S00 = D00 - (b00 * g00 + b10 * g10)
+        S01 = D01 - (b00 * g01 + b10 * g11)
+        S02 = D02 - (b00 * g02 + b10 * g12)
+        S11 = D11 - (b01 * g01 + b11 * g11)
+        S12 = D12 - (b01 * g02 + b11 * g12)
+        S22 = D22 - (b02 * g02 + b12 * g12)
         # cofactors of the symmetric 3 x 3 S
         k00 = S11 * S22 - S12 * S12
         k01 = S02 * S12 - S01 * S22
         k02 = S01 * S12 - S02 * S11
         self.k = (k00, k01, k02, S00 * S22 - S02 * S02, S01 * S02 - S00 * S12, S00 * S11 - S01 * S01)
         self.dS = S00 * k00 + S01 * k01 + S02 * k02
-        self.i00, self.i01, self.i11, self.B0, self.B1, self.G0, self.G1 = i00, i01, i11, B0, B1, G0, G1
+        self.i00, self.i01, self.i11, self.B0, self.B1 = i00, i01, i11, B0, B1
+        self.G0, self.G1 = (g00, g01, g02), (g10, g11, g12)
 
     def __call__(self, r):
         """y (tuple of 5) with M y = r."""
-        B0, B1, G0, G1 = self.B0, self.B1, self.G0, self.G1
-        y0 = self.i00 * r[0] + self.i01 * r[1]
-        y1 = self.i01 * r[0] + self.i11 * r[1]
-        z0 = r[2] - (B0[0] * y0 + B1[0] * y1)
-        z1 = r[3] - (B0[1] * y0 + B1[1] * y1)
-        z2 = r[4] - (B0[2] * y0 + B1[2] * y1)
+        r0, r1, r2, r3, r4 = r
+        b00, b01, b02 = self.B0
+        b10, b11, b12 = self.B1
+        y0 = self.i00 * r0 + self.i01 * r1
+        y1 = self.i01 * r0 + self.i11 * r1
+        z0 = r2 - (b00 * y0 + b10 * y1)
+        z1 = r3 - (b01 * y0 + b11 * y1)
+        z2 = r4 - (b02 * y0 + b12 * y1)
         k00, k01, k02, k11, k12, k22 = self.k
         dS = self.dS
         a2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
         a3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
         a4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
+        g00, g01, g02 = self.G0
+        g10, g11, g12 = self.G1
         return (
-            y0 - (G0[0] * a2 + G0[1] * a3 + G0[2] * a4),
-            y1 - (G1[0] * a2 + G1[1] * a3 + G1[2] * a4),
+            y0 - (g00 * a2 + g01 * a3 + g02 * a4),
+            y1 - (g10 * a2 + g11 * a3 + g12 * a4),
             a2, a3, a4,
         )
 
 
 class HullAddedMassFastPath:
-    """Drag (hull and links) plus exact hull added mass, in straight-line float math."""
+    """Drag (hull and links) plus exact hull added mass, in straight-line float math.
+
+    Every constant is unpacked from one tuple into locals at each call, and every vector
+    is a set of scalar locals: attribute lookups, tuple indexing and `**` cost more than
+    the arithmetic itself in CPython (scripts/bench_plant.py measures the whole run).
+    """
 
     def __init__(self, drag: HydrodynamicDragConfig | None, hull_added, params: RigidBodyParams):
         p = params
@@ -113,6 +126,8 @@ class HullAddedMassFastPath:
             p.Iz + p.Iz1 + p.Iz2, p.Iz1 + p.Iz2, p.Iz2,
             p.Iz1 + p.Iz2, p.Iz2, p.Iz2,
         )
+        self._geometry = (p.Lv, p.Lc1, p.L1, p.Lc2, p.m1, p.m2, self.mass)
+        self._link_drag = (self.drag and any(self.link1), self.drag and any(self.link2))
 
     def terms(self, x, vc):
         """Blocks of M + K and the velocity terms, for state x in current vc.
@@ -122,7 +137,7 @@ class HullAddedMassFastPath:
         f the drag force (5), Cv the rigid-body Coriolis term (5) and b the hull's
         added-mass velocity term (3, on x, y, psi), so that (M + K) v' = tau + f - Cv - b.
         """
-        p = self.p
+        Lv, Lc1, L1, Lc2, m1, m2, mass = self._geometry
         _, _, q2, q3, q4, v0, v1, w0, v3, v4 = x
         a1 = q2 + q3
         a2 = a1 + q4
@@ -132,16 +147,13 @@ class HullAddedMassFastPath:
         rx, ry = v0 - vc[0], v1 - vc[1]
 
         # d p / d a_j = l_j e'(a_j) for the link centres (link 1: Lv, Lc1; link 2: Lv, L1, Lc2).
-        e0x, e0y = -p.Lv * s0, p.Lv * c0
-        g1x, g1y = -p.Lc1 * s1, p.Lc1 * c1
-        h1x, h1y = -p.L1 * s1, p.L1 * c1
-        h2x, h2y = -p.Lc2 * s2, p.Lc2 * c2
-        # Jacobian columns (psi, th1, th2) of link centre 1 (P1) and 2 (P2); P1 th2 = 0.
-        P1a = (e0x + g1x, e0y + g1y)
-        P1b = (g1x, g1y)
-        P2a = (e0x + h1x + h2x, e0y + h1y + h2y)
-        P2b = (h1x + h2x, h1y + h2y)
-        P2c = (h2x, h2y)
+        e0x, e0y = -Lv * s0, Lv * c0
+        g1x, g1y = -Lc1 * s1, Lc1 * c1
+        h2x, h2y = -Lc2 * s2, Lc2 * c2
+        # Jacobian columns (psi: a, th1: b, th2: c) of link centre 1 (P1) and 2 (P2); P1c = 0.
+        P1ax, P1ay = e0x + g1x, e0y + g1y
+        P2bx, P2by = h2x - L1 * s1, h2y + L1 * c1
+        P2ax, P2ay = e0x + P2bx, e0y + P2by
 
         # ---- drag, eq. in drag.py
         f0 = f1 = f2 = f3 = f4 = 0.0
@@ -149,87 +161,88 @@ class HullAddedMassFastPath:
         vv = -s0 * rx + c0 * ry
         if self.drag:
             Xu, Xuu, Yv, Yvv, Yr, Yrr, Nv, Nvv, Nr, Nrr = self.hull
-            X = -(Xu * u + Xuu * abs(u) * u)
-            Y = -(Yv * vv + Yvv * abs(vv) * vv + Yr * w0 + Yrr * abs(w0) * w0)
-            f2 = -(Nv * vv + Nvv * abs(vv) * vv + Nr * w0 + Nrr * abs(w0) * w0)
+            au, av, aw = abs(u), abs(vv), abs(w0)
+            X = -(Xu + Xuu * au) * u
+            Y = -((Yv + Yvv * av) * vv + (Yr + Yrr * aw) * w0)
+            f2 = -((Nv + Nvv * av) * vv + (Nr + Nrr * aw) * w0)
             f0 = c0 * X - s0 * Y
             f1 = s0 * X + c0 * Y
-            if any(self.link1):
-                Fx, Fy, t = _link_drag(
-                    self.link1, c1, s1, rx + P1a[0] * w0 + g1x * v3, ry + P1a[1] * w0 + g1y * v3, w1
-                )
+            link1_drag, link2_drag = self._link_drag
+            if link1_drag:
+                Fx, Fy, t = _link_drag(self.link1, c1, s1, rx + P1ax * w0 + g1x * v3, ry + P1ay * w0 + g1y * v3, w1)
                 f0 += Fx
                 f1 += Fy
-                f2 += Fx * P1a[0] + Fy * P1a[1] + t
-                f3 += Fx * P1b[0] + Fy * P1b[1] + t
-            if any(self.link2):
+                f2 += Fx * P1ax + Fy * P1ay + t
+                f3 += Fx * g1x + Fy * g1y + t
+            if link2_drag:
                 Fx, Fy, t = _link_drag(
                     self.link2, c2, s2,
-                    rx + P2a[0] * w0 + P2b[0] * v3 + h2x * v4, ry + P2a[1] * w0 + P2b[1] * v3 + h2y * v4, w2,
+                    rx + P2ax * w0 + P2bx * v3 + h2x * v4, ry + P2ay * w0 + P2by * v3 + h2y * v4, w2,
                 )
                 f0 += Fx
                 f1 += Fy
-                f2 += Fx * P2a[0] + Fy * P2a[1] + t
-                f3 += Fx * P2b[0] + Fy * P2b[1] + t
-                f4 += Fx * P2c[0] + Fy * P2c[1] + t
+                f2 += Fx * P2ax + Fy * P2ay + t
+                f3 += Fx * P2bx + Fy * P2by + t
+                f4 += Fx * h2x + Fy * h2y + t
 
         # ---- M(q) + K(q): 2x2 block A (x, y), 2x3 block B, 3x3 block D (psi, th1, th2)
-        m1, m2 = p.m1, p.m2
         a11, a22, a66 = self.a
-        A00 = self.mass + a11 * c0 * c0 + a22 * s0 * s0
-        A11 = self.mass + a11 * s0 * s0 + a22 * c0 * c0
+        cc, ss = c0 * c0, s0 * s0
+        A00 = mass + a11 * cc + a22 * ss
+        A11 = mass + a11 * ss + a22 * cc
         A01 = (a11 - a22) * c0 * s0
-        B0 = (m1 * P1a[0] + m2 * P2a[0], m1 * P1b[0] + m2 * P2b[0], m2 * P2c[0])
-        B1 = (m1 * P1a[1] + m2 * P2a[1], m1 * P1b[1] + m2 * P2b[1], m2 * P2c[1])
-        r = self.rot
-        D00 = m1 * (P1a[0] ** 2 + P1a[1] ** 2) + m2 * (P2a[0] ** 2 + P2a[1] ** 2) + r[0] + a66
-        D01 = m1 * (P1a[0] * P1b[0] + P1a[1] * P1b[1]) + m2 * (P2a[0] * P2b[0] + P2a[1] * P2b[1]) + r[1]
-        D02 = m2 * (P2a[0] * P2c[0] + P2a[1] * P2c[1]) + r[2]
-        D11 = m1 * (P1b[0] ** 2 + P1b[1] ** 2) + m2 * (P2b[0] ** 2 + P2b[1] ** 2) + r[3]
-        D12 = m2 * (P2b[0] * P2c[0] + P2b[1] * P2c[1]) + r[4]
-        D22 = m2 * (P2c[0] ** 2 + P2c[1] ** 2) + r[5]
+        B0 = (m1 * P1ax + m2 * P2ax, m1 * g1x + m2 * P2bx, m2 * h2x)
+        B1 = (m1 * P1ay + m2 * P2ay, m1 * g1y + m2 * P2by, m2 * h2y)
+        r0, r1, r2, r3, r4, r5 = self.rot
+        D = (
+            m1 * (P1ax * P1ax + P1ay * P1ay) + m2 * (P2ax * P2ax + P2ay * P2ay) + r0 + a66,
+            m1 * (P1ax * g1x + P1ay * g1y) + m2 * (P2ax * P2bx + P2ay * P2by) + r1,
+            m2 * (P2ax * h2x + P2ay * h2y) + r2,
+            m1 * (g1x * g1x + g1y * g1y) + m2 * (P2bx * P2bx + P2by * P2by) + r3,
+            m2 * (P2bx * h2x + P2by * h2y) + r4,
+            m2 * (h2x * h2x + h2y * h2y) + r5,
+        )
 
         # ---- C(q, v) v from the centripetal accelerations of the link centres
-        A1x = -(p.Lv * c0 * w0 * w0 + p.Lc1 * c1 * w1 * w1)
-        A1y = -(p.Lv * s0 * w0 * w0 + p.Lc1 * s1 * w1 * w1)
-        A2x = -(p.Lv * c0 * w0 * w0 + p.L1 * c1 * w1 * w1 + p.Lc2 * c2 * w2 * w2)
-        A2y = -(p.Lv * s0 * w0 * w0 + p.L1 * s1 * w1 * w1 + p.Lc2 * s2 * w2 * w2)
-        C0 = m1 * A1x + m2 * A2x
-        C1 = m1 * A1y + m2 * A2y
-        C2 = m1 * (P1a[0] * A1x + P1a[1] * A1y) + m2 * (P2a[0] * A2x + P2a[1] * A2y)
-        C3 = m1 * (P1b[0] * A1x + P1b[1] * A1y) + m2 * (P2b[0] * A2x + P2b[1] * A2y)
-        C4 = m2 * (P2c[0] * A2x + P2c[1] * A2y)
+        k0, k1 = Lv * w0 * w0, w1 * w1
+        k2 = Lc2 * w2 * w2
+        A1x = -(k0 * c0 + Lc1 * c1 * k1)
+        A1y = -(k0 * s0 + Lc1 * s1 * k1)
+        A2x = -(k0 * c0 + L1 * c1 * k1 + k2 * c2)
+        A2y = -(k0 * s0 + L1 * s1 * k1 + k2 * s2)
+        Cv = (
+            m1 * A1x + m2 * A2x,
+            m1 * A1y + m2 * A2y,
+            m1 * (P1ax * A1x + P1ay * A1y) + m2 * (P2ax * A2x + P2ay * A2y),
+            m1 * (g1x * A1x + g1y * A1y) + m2 * (P2bx * A2x + P2by * A2y),
+            m2 * (h2x * A2x + h2y * A2y),
+        )
 
         # ---- hull added-mass velocity terms b = J'(M_A Jdot v_r + C_A nu_r)
-        fb0 = (a11 - a22) * w0 * vv
-        fb1 = (a11 - a22) * w0 * u
-        b0 = c0 * fb0 - s0 * fb1
-        b1 = s0 * fb0 + c0 * fb1
-        b2 = (a22 - a11) * u * vv
+        dw = (a11 - a22) * w0
+        fb0, fb1 = dw * vv, dw * u
+        b = (c0 * fb0 - s0 * fb1, s0 * fb0 + c0 * fb1, (a22 - a11) * u * vv)
 
-        return (A00, A01, A11, B0, B1, (D00, D01, D02, D11, D12, D22),
-                (f0, f1, f2, f3, f4), (C0, C1, C2, C3, C4), (b0, b1, b2))
+        return A00, A01, A11, B0, B1, D, (f0, f1, f2, f3, f4), Cv, b
 
     def __call__(self, x, vc, tau):
         """Generalized hydrodynamic force (list of 5) for state x, current vc, applied tau."""
         A00, A01, A11, B0, B1, D, f, Cv, b = self.terms(x, vc)
         f0, f1, f2, f3, f4 = f
         b0, b1, b2 = b
-        a66 = self.a[2]
+        t0, t1, t2, t3, t4 = tau
+        C0, C1, C2, C3, C4 = Cv
         # ---- solve (M + K) v' = tau + f - C v - b by the Schur complement of A
-        solve = SchurSolver(A00, A01, A11, B0, B1, D)
-        acc0, acc1, acc2, _, _ = solve(
-            (tau[0] + f0 - Cv[0] - b0, tau[1] + f1 - Cv[1] - b1, tau[2] + f2 - Cv[2] - b2,
-             tau[3] + f3 - Cv[3], tau[4] + f4 - Cv[4])
+        acc0, acc1, acc2, _, _ = SchurSolver(A00, A01, A11, B0, B1, D)(
+            (t0 + f0 - C0 - b0, t1 + f1 - C1 - b1, t2 + f2 - C2 - b2, t3 + f3 - C3, t4 + f4 - C4)
         )
 
         # ---- tau_A = -K v' - b, K on (x, y, psi) only
-        K00 = A00 - self.mass
-        K11 = A11 - self.mass
+        mass = self.mass
         return [
-            f0 - (K00 * acc0 + A01 * acc1) - b0,
-            f1 - (A01 * acc0 + K11 * acc1) - b1,
-            f2 - a66 * acc2 - b2,
+            f0 - ((A00 - mass) * acc0 + A01 * acc1) - b0,
+            f1 - (A01 * acc0 + (A11 - mass) * acc1) - b1,
+            f2 - self.a[2] * acc2 - b2,
             f3,
             f4,
         ]

@@ -26,12 +26,9 @@ def friction_torque(w, coulomb, viscous, smoothing_velocity):
 def JointFriction(cfg: JointFrictionConfig):
     """The friction block; see the module docstring for its ports."""
 
-    def law(state):
-        taus = [
-            friction_torque(state[5 + 3 + i], cfg.coulomb[i], cfg.viscous[i], cfg.smoothing_velocity)
-            for i in range(2)
-        ]
-        zero = 0.0 * state[0]
+    def law(rates):  # [th1', th2'], entries 8 and 9 of the state
+        taus = [friction_torque(rates[i], cfg.coulomb[i], cfg.viscous[i], cfg.smoothing_velocity) for i in range(2)]
+        zero = 0.0 * rates[0]
         return [zero, zero, zero, taus[0], taus[1]]
 
-    return symbolic_block("joint_friction", [("state", 10)], "generalized_force", law)
+    return symbolic_block("joint_friction", [("state", 10, (8, 9))], "generalized_force", law)

@@ -12,18 +12,24 @@ from __future__ import annotations
 import numpy as np
 from pydrake.symbolic import Expression, Variable
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Multiplexer, SymbolicVectorSystem
+from pydrake.systems.primitives import MatrixGain, Multiplexer, SymbolicVectorSystem
 
 
 def symbolic_block(name, inputs, output_name, function, uses_time=False):
     """A Diagram named `name` computing output = function(t, *inputs) in C++.
 
-    inputs: list of (port name, size); function receives numpy object arrays of symbolic
-    variables (and the time variable first when uses_time) and returns a sequence of
-    Expressions. Returns the Diagram; its ports carry the given names.
+    inputs: list of (port name, size) or (port name, size, indices); function receives
+    numpy object arrays of symbolic variables (and the time variable first when
+    uses_time) and returns a sequence of Expressions. With indices, the port still takes
+    the whole vector but the function sees only those entries, picked by a C++
+    MatrixGain: the SymbolicVectorSystem builds a variable environment at every
+    evaluation, so each variable it does not need costs time at every integrator stage.
+    Returns the Diagram; its ports carry the given names.
     """
     t = Variable("t")
-    variables = [[Variable(f"{port}[{i}]") for i in range(size)] for port, size in inputs]
+    inputs = [(entry[0], entry[1], list(entry[2]) if len(entry) > 2 else None) for entry in inputs]
+    seen = [(port, len(indices) if indices is not None else size) for port, size, indices in inputs]
+    variables = [[Variable(f"{port}[{i}]") for i in range(size)] for port, size in seen]
     # Expressions (not bare Variables) so numpy's ufuncs dispatch to symbolic sin, cos, ...
     symbols = [np.array([Expression(v) for v in vs]) for vs in variables]
     args = ([t] if uses_time else []) + symbols
@@ -43,14 +49,20 @@ def symbolic_block(name, inputs, output_name, function, uses_time=False):
     system.set_name(f"{name}_law")
     builder = DiagramBuilder()
     builder.AddSystem(system)
+    sinks = [system.get_input_port(0)]
     if len(inputs) > 1:
-        mux = builder.AddSystem(Multiplexer([size for _, size in inputs]))
+        mux = builder.AddSystem(Multiplexer([size for _, size in seen]))
         mux.set_name(f"{name}_inputs")
         builder.Connect(mux.get_output_port(0), system.get_input_port(0))
-        for i, (port, _) in enumerate(inputs):
-            builder.ExportInput(mux.get_input_port(i), port)
-    elif inputs:
-        builder.ExportInput(system.get_input_port(0), inputs[0][0])
+        sinks = [mux.get_input_port(i) for i in range(len(inputs))]
+    for sink, (port, size, indices) in zip(sinks, inputs):
+        if indices is None:
+            builder.ExportInput(sink, port)
+            continue
+        pick = builder.AddSystem(MatrixGain(np.eye(size)[indices]))
+        pick.set_name(f"{name}_picks_{port}")
+        builder.Connect(pick.get_output_port(), sink)
+        builder.ExportInput(pick.get_input_port(), port)
     builder.ExportOutput(system.get_output_port(0), output_name)
     diagram = builder.Build()
     diagram.set_name(name)

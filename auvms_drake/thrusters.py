@@ -85,9 +85,9 @@ def Thrusters(cfg: ThrusterConfig):
     to_force = builder.AddSystem(
         symbolic_block(
             "thrust_to_generalized_force",
-            [("state", 10), ("thrust", n)],
+            [("state", 10, (2,)), ("thrust", n)],  # the heading psi is entry 2 of the state
             "generalized_force",
-            lambda state, f: thrust_generalized_force(state[2], f, B),
+            lambda psi, f: thrust_generalized_force(psi[0], f, B),
         )
     )
     builder.Connect(lag.get_output_port(), to_force.GetInputPort("thrust"))

@@ -35,6 +35,30 @@ def test_joint_motor_step_response_is_first_order():
     np.testing.assert_allclose(torque, np.array([2.0, -1.0]) * (1 - math.exp(-0.5 / T)), rtol=1e-4)
 
 
+def test_thrust_enters_as_the_body_wrench_rotated_by_the_heading(rng):
+    """Generalized force of the thrusts: [R(psi) (B f)_xy, (B f)_N, 0, 0] for any state."""
+    from pydrake.systems.primitives import FirstOrderLowPassFilter
+
+    from auvms_drake.thrusters import Thrusters
+
+    cfg = ThrusterConfig()
+    B = allocation_matrix(cfg.units)
+    block = Thrusters(cfg)
+    context = block.CreateDefaultContext()
+    lag = next(s for s in block.GetSystems() if isinstance(s, FirstOrderLowPassFilter))
+    for psi in (0.0, 0.6, 2.0, -2.5):
+        f = rng.uniform(-50, 50, 4)
+        state = rng.uniform(-1, 1, 10)
+        state[2] = psi
+        block.GetInputPort("state").FixValue(context, state)
+        block.GetInputPort("thrust_command").FixValue(context, np.zeros(4))
+        lag.GetMyMutableContextFromRoot(context).SetContinuousState(f)  # the thrusts now acting
+        X, Y, N = B @ f
+        c, s = math.cos(psi), math.sin(psi)
+        expected = [c * X - s * Y, s * X + c * Y, N, 0.0, 0.0]
+        np.testing.assert_allclose(block.GetOutputPort("generalized_force").Eval(context), expected, atol=1e-12)
+
+
 def test_allocation_reproduces_every_feasible_wrench(rng):
     cfg = ThrusterConfig()
     B = allocation_matrix(cfg.units)
@@ -72,7 +96,8 @@ def test_saturation_is_reported_in_a_run():
 def _eval_friction(cfg, w):
     block = JointFriction(cfg)
     context = block.CreateDefaultContext()
-    block.GetInputPort("state").FixValue(context, np.r_[np.zeros(8), w])
+    # Distinct non-zero entries elsewhere: reading the wrong state entry changes the torque.
+    block.GetInputPort("state").FixValue(context, np.r_[0.37 * np.arange(1, 9), w])
     return block.GetOutputPort("generalized_force").Eval(context)
 
 
