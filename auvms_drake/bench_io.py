@@ -6,6 +6,7 @@ import json
 import os
 import pathlib
 import platform
+import time
 
 
 def machine_info() -> dict:
@@ -19,3 +20,17 @@ def save_and_print(result: dict, out) -> None:
     text = json.dumps(result, indent=2) + "\n"
     out.write_text(text)
     print(text, end="")
+
+
+def reference_workload_s(n: int = 3_000_000) -> float:
+    """Seconds for a fixed pure-Python float loop, the machine's speed at that moment.
+
+    Wall times on the development machine (a shared virtual machine) drift by up to 2x
+    over minutes; each benchmark repeat records this figure just before it runs, so a
+    slow repeat can be told from a slow build.
+    """
+    start = time.perf_counter()
+    acc, x = 0.0, 1.0
+    for _ in range(n):
+        acc = acc * 0.5 + x * x
+    return time.perf_counter() - start

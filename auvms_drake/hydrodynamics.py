@@ -284,7 +284,10 @@ class Hydrodynamics(LeafSystem):
         self._state = self.DeclareVectorInputPort("state", 10)
         self._current = self.DeclareVectorInputPort("current_W", 2)
         self._tau_applied = self.DeclareVectorInputPort("tau_applied", 5)
-        self.DeclareVectorOutputPort("generalized_force", 5, self._calc)
+        # A pure function of the inputs: no other change in the context invalidates it.
+        self.DeclareVectorOutputPort(
+            "generalized_force", 5, self._calc, prerequisites_of_calc={self.all_input_ports_ticket()}
+        )
 
     def _calc(self, context, output):
         self.calls += 1

@@ -3,6 +3,9 @@
 Prints and saves JSON (default scripts/results/bench_plant.json): wall time of
 Simulator.AdvanceTo (best of --repeat), real-time factor, integrator steps and derivative
 evaluations, and calls per Python system. No Meshcat, no output files: simulation only.
+Each repeat also times a fixed pure-Python loop just before it runs
+(`reference_loop_s`): the machine's speed drifts, and this tells a slow phase of the
+machine from a slow build.
 
     python scripts/bench_plant.py [--repeat 3] [--duration 180] [--out FILE]
 """
@@ -10,7 +13,7 @@ evaluations, and calls per Python system. No Meshcat, no output files: simulatio
 import argparse
 import pathlib
 
-from auvms_drake.bench_io import machine_info, save_and_print
+from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
 
@@ -20,10 +23,12 @@ def measure(duration):
     sim = build_simulation(scenario)
     for system in sim.handles.python_systems:
         system.calls = 0
+    reference = reference_workload_s()
     wall = advance(sim, duration)
     integrator = sim.simulator.get_integrator()
     return {
         "wall_time_s": wall,
+        "reference_loop_s": reference,
         "steps": integrator.get_num_steps_taken(),
         "derivative_evaluations": integrator.get_num_derivative_evaluations(),
         "python_system_calls": {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems},
@@ -43,6 +48,7 @@ def main():
         "simulated_s": args.duration,
         "wall_time_s_best": best["wall_time_s"],
         "wall_time_s_all": [r["wall_time_s"] for r in runs],
+        "reference_loop_s_all": [r["reference_loop_s"] for r in runs],
         "realtime_factor": args.duration / best["wall_time_s"],
         "target_realtime_factor": 60.0,
         "steps": best["steps"],
