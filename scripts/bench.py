@@ -12,7 +12,7 @@ import pathlib
 import timeit
 
 from auvms_drake.fuzzy import infer_scalar
-from auvms_drake.bench_io import machine_info, save_and_print
+from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
 from auvms_drake.task_space import task_terms
@@ -21,10 +21,11 @@ from auvms_drake.task_space import task_terms
 def closed_loop(duration, controller, implementation):
     scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}", f"controller.implementation={implementation}"])
     sim = build_simulation(scenario, controller=controller)
+    reference = reference_workload_s()
     wall = advance(sim, duration)
     integrator = sim.simulator.get_integrator()
     calls = {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems}
-    return {"wall_time_s": wall, "steps": integrator.get_num_steps_taken(), "python_system_calls": calls}
+    return {"wall_time_s": wall, "reference_loop_s": reference, "steps": integrator.get_num_steps_taken(), "python_system_calls": calls}
 
 
 def controller_arithmetic_us():
@@ -62,14 +63,19 @@ def main():
     parser.add_argument("--implementation", default="blocks,fused", help="controller.implementation values to time")
     parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench.json"))
     args = parser.parse_args()
+    implementations = args.implementation.split(",")
+    runs = {implementation: [] for implementation in implementations}
+    # Interleaved, so that a slow phase of the (drifting) machine hits every implementation.
+    for _ in range(args.repeat):
+        for implementation in implementations:
+            runs[implementation].append(closed_loop(args.duration, args.controller, implementation))
     timings = {}
-    for implementation in args.implementation.split(","):
-        # Interleaved repeats would be fairer on a drifting machine; sequential keeps it simple.
-        runs = [closed_loop(args.duration, args.controller, implementation) for _ in range(args.repeat)]
-        best = min(runs, key=lambda r: r["wall_time_s"])
+    for implementation in implementations:
+        best = min(runs[implementation], key=lambda r: r["wall_time_s"])
         timings[implementation] = {
             "wall_time_s_best": best["wall_time_s"],
-            "wall_time_s_all": [r["wall_time_s"] for r in runs],
+            "wall_time_s_all": [r["wall_time_s"] for r in runs[implementation]],
+            "reference_loop_s_all": [r["reference_loop_s"] for r in runs[implementation]],
             "realtime_factor": args.duration / best["wall_time_s"],
             "steps": best["steps"],
             "python_system_calls": best["python_system_calls"],
