@@ -52,29 +52,40 @@ def _cell_moments(a: float, b: float):
     else:
         x = 0.5
     c = 1.0 - a  # g1 = a on [0, c], 1 - tau after
+    xx = x * x
     if x <= c:
-        area, moment = a * x, 0.5 * a * x * x
+        area, moment = a * x, 0.5 * a * xx
     else:
-        area = a * c + (x - c) - 0.5 * (x * x - c * c)
-        moment = 0.5 * a * c * c + 0.5 * (x * x - c * c) - (x**3 - c**3) / 3.0
+        cc = c * c
+        area = a * c + (x - c) - 0.5 * (xx - cc)
+        moment = 0.5 * a * cc + 0.5 * (xx - cc) - (xx * x - cc * c) / 3.0
     if x >= b:  # g2 = b on [x, 1]
         area += b * (1.0 - x)
-        moment += 0.5 * b * (1.0 - x * x)
+        moment += 0.5 * b * (1.0 - xx)
     else:
-        area += 0.5 * (b * b - x * x) + b * (1.0 - b)
-        moment += (b**3 - x**3) / 3.0 + 0.5 * b * (1.0 - b * b)
+        bb = b * b
+        area += 0.5 * (bb - xx) + b * (1.0 - b)
+        moment += (bb * b - xx * x) / 3.0 + 0.5 * b * (1.0 - bb)
     return area, moment
 
 
 def infer_scalar(e: float, de: float) -> float:
-    """Crisp output for one pair of normalized inputs."""
-    e = min(max(float(e), -1.0), 1.0)
-    de = min(max(float(de), -1.0), 1.0)
-    i = min(int((e + 1.0) * 3.0), 5)
-    t = (e + 1.0) * 3.0 - i
-    j = min(int((de + 1.0) * 3.0), 5)
-    u = (de + 1.0) * 3.0 - j
+    """Crisp output for one pair of normalized inputs.
+
+    Straight-line float code (it runs twice per control sample): at most four rules fire,
+    those of the two sets each input touches, and their output sets span [lo, hi].
+    """
+    e, de = float(e), float(de)
+    e = -1.0 if e < -1.0 else (1.0 if e > 1.0 else e)
+    de = -1.0 if de < -1.0 else (1.0 if de > 1.0 else de)
+    x = (e + 1.0) * 3.0
+    i = int(x) if x < 5.0 else 5
+    t = x - i
+    y = (de + 1.0) * 3.0
+    j = int(y) if y < 5.0 else 5
+    u = y - j
     strength = [0.0] * N_SETS
+    lo, hi = N_SETS, -1
     for a, ma in ((i, 1.0 - t), (i + 1, t)):
         if ma <= 0.0:
             continue
@@ -85,14 +96,16 @@ def infer_scalar(e: float, de: float) -> float:
                 k = row[b]
                 if s > strength[k]:
                     strength[k] = s
-    lo = min(k for k in range(N_SETS) if strength[k] > 0.0)
-    hi = max(k for k in range(N_SETS) if strength[k] > 0.0)
+                if k < lo:
+                    lo = k
+                if k > hi:
+                    hi = k
     area = moment = 0.0
-    for cell in range(max(lo - 1, 0), min(hi, 5) + 1):
+    for cell in range(lo - 1 if lo > 0 else 0, (hi if hi < 5 else 5) + 1):
         A, B = _cell_moments(strength[cell], strength[cell + 1])
         # y = p_cell + tau / 3 and dy = dtau / 3
-        area += A / 3.0
-        moment += (PEAKS[cell] * A + B / 3.0) / 3.0
+        area += A
+        moment += PEAKS[cell] * A + B / 3.0
     return moment / area
 
 

@@ -18,9 +18,13 @@ from auvms_drake.scenario import JointFrictionConfig
 from auvms_drake.symbolic_block import symbolic_block
 
 
-def friction_torque(w, coulomb, viscous, smoothing_velocity):
-    """Friction torque (N m) at joint rate w (rad/s); floats, arrays or Expressions."""
-    return -(coulomb * np.tanh(w / smoothing_velocity) + viscous * w)
+def friction_torque(w, coulomb, viscous, smoothing_velocity, tanh=np.tanh):
+    """Friction torque (N m) at joint rate w (rad/s); floats, arrays or Expressions.
+
+    Pass tanh=math.tanh on plain floats: np.tanh returns a numpy scalar, and every
+    operation that touches it afterwards runs several times slower.
+    """
+    return -(coulomb * tanh(w / smoothing_velocity) + viscous * w)
 
 
 def JointFriction(cfg: JointFrictionConfig):

@@ -91,7 +91,7 @@ class NominalModel:
         if self.friction is not None:
             fr = self.friction
             for i in range(2):
-                h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity)
+                h[3 + i] -= friction_torque(v[3 + i], fr.coulomb[i], fr.viscous[i], fr.smoothing_velocity, math.tanh)
         return (A00, A01, A11, B0, B1, D), h
 
     def dynamics(self, q, v):
@@ -134,14 +134,13 @@ def _end_effector_rows(q, v, p: RigidBodyParams):
     w0 = v[2]
     w1 = w0 + v[3]
     w2 = w1 + v[4]
-    j4x, j4y = -p.L2 * s2, p.L2 * c2
-    j3x, j3y = j4x - p.L1 * s1, j4y + p.L1 * c1
-    j2x, j2y = j3x - p.Lv * s0, j3y + p.Lv * c0
-    mu = (q[0] + p.Lv * c0 + p.L1 * c1 + p.L2 * c2, q[1] + p.Lv * s0 + p.L1 * s1 + p.L2 * s2)
-    jdv = (
-        -(p.Lv * c0 * w0 * w0 + p.L1 * c1 * w1 * w1 + p.L2 * c2 * w2 * w2),
-        -(p.Lv * s0 * w0 * w0 + p.L1 * s1 * w1 * w1 + p.L2 * s2 * w2 * w2),
-    )
+    Lv, L1, L2 = p.Lv, p.L1, p.L2
+    j4x, j4y = -L2 * s2, L2 * c2
+    j3x, j3y = j4x - L1 * s1, j4y + L1 * c1
+    j2x, j2y = j3x - Lv * s0, j3y + Lv * c0
+    mu = (q[0] + Lv * c0 + L1 * c1 + L2 * c2, q[1] + Lv * s0 + L1 * s1 + L2 * s2)
+    k0, k1, k2 = Lv * w0 * w0, L1 * w1 * w1, L2 * w2 * w2
+    jdv = (-(k0 * c0 + k1 * c1 + k2 * c2), -(k0 * s0 + k1 * s1 + k2 * s2))
     return mu, [1.0, 0.0, j2x, j3x, j4x], [0.0, 1.0, j2y, j3y, j4y], jdv
 
 
@@ -163,37 +162,46 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
     solve = SchurSolver(*blocks)
     mu, j0, j1, jdv = _end_effector_rows(q, v, model.params)
 
-    def dot(a, c):
-        return a[0] * c[0] + a[1] * c[1] + a[2] * c[2] + a[3] * c[3] + a[4] * c[4]
-
     X0, X1, xh = solve(j0), solve(j1), solve(h)
+    # J's x, y columns are the identity: j0 = [1, 0, j02, j03, j04], j1 = [0, 1, j12, j13, j14].
+    _, _, j02, j03, j04 = j0
+    _, _, j12, j13, j14 = j1
     # Lambda = (J M^-1 J')^-1, a symmetric 2 x 2
-    p, r, s = dot(j0, X0), dot(j0, X1), dot(j1, X1)
+    p = X0[0] + j02 * X0[2] + j03 * X0[3] + j04 * X0[4]
+    r = X1[0] + j02 * X1[2] + j03 * X1[3] + j04 * X1[4]
+    s = X1[1] + j12 * X1[2] + j13 * X1[3] + j14 * X1[4]
     det = p * s - r * r
     L00, L01, L11 = s / det, -r / det, p / det
-    w0, w1 = dot(j0, xh), dot(j1, xh)
+    w0 = xh[0] + j02 * xh[2] + j03 * xh[3] + j04 * xh[4]
+    w1 = xh[1] + j12 * xh[2] + j13 * xh[3] + j14 * xh[4]
     t0, t1 = w0 - jdv[0], w1 - jdv[1]
     eta = (L00 * t0 + L01 * t1, L01 * t0 + L11 * t1)
-    a = [0.0, 0.0, 0.0, 0.0, 0.0]
-    for i in range(3):
-        err = wrap_angle(q[2 + i] - q_nominal[i])
-        a[2 + i] = -kp[i] * err - kd[i] * v[2 + i] - ki[i] * posture_integral[i]
+    # a_0 on [psi, th1, th2]: PID on the posture error
+    a2 = -kp[0] * wrap_angle(q[2] - q_nominal[0]) - kd[0] * v[2] - ki[0] * posture_integral[0]
+    a3 = -kp[1] * wrap_angle(q[3] - q_nominal[1]) - kd[1] * v[3] - ki[1] * posture_integral[1]
+    a4 = -kp[2] * wrap_angle(q[4] - q_nominal[2]) - kd[2] * v[4] - ki[2] * posture_integral[2]
     # The vehicle moves so that the posture change leaves the end effector in place
-    # (J a_0 = 0, J's x, y columns being the identity): a_0 is then a null-space
-    # acceleration, and N' (M^ a_0 + h^) produces exactly a_0 in the nominal model.
-    a[0] = -(j0[2] * a[2] + j0[3] * a[3] + j0[4] * a[4])
-    a[1] = -(j1[2] * a[2] + j1[3] * a[3] + j1[4] * a[4])
+    # (J a_0 = 0): a_0 is then a null-space acceleration, and N' (M^ a_0 + h^) produces
+    # exactly a_0 in the nominal model.
+    a0 = -(j02 * a2 + j03 * a3 + j04 * a4)
+    a1 = -(j12 * a2 + j13 * a3 + j14 * a4)
     D00, D01, D02, D11, D12, D22 = D
-    Ma = [
-        A00 * a[0] + A01 * a[1] + B0[0] * a[2] + B0[1] * a[3] + B0[2] * a[4],
-        A01 * a[0] + A11 * a[1] + B1[0] * a[2] + B1[1] * a[3] + B1[2] * a[4],
-        B0[0] * a[0] + B1[0] * a[1] + D00 * a[2] + D01 * a[3] + D02 * a[4],
-        B0[1] * a[0] + B1[1] * a[1] + D01 * a[2] + D11 * a[3] + D12 * a[4],
-        B0[2] * a[0] + B1[2] * a[1] + D02 * a[2] + D12 * a[3] + D22 * a[4],
-    ]
+    b00, b01, b02 = B0
+    b10, b11, b12 = B1
     F0, F1 = L00 * w0 + L01 * w1, L01 * w0 + L11 * w1
-    tau_null = [Ma[k] + h[k] - (j0[k] * F0 + j1[k] * F1) for k in range(5)]
-    return TaskTerms(mu, (dot(j0, v), dot(j1, v)), (L00, L01, L01, L11), eta, (*j0, *j1), tuple(tau_null))
+    # tau_0 = M^ a_0 + h^ - J' (Lambda J x_h)
+    tau_null = (
+        A00 * a0 + A01 * a1 + b00 * a2 + b01 * a3 + b02 * a4 + h[0] - F0,
+        A01 * a0 + A11 * a1 + b10 * a2 + b11 * a3 + b12 * a4 + h[1] - F1,
+        b00 * a0 + b10 * a1 + D00 * a2 + D01 * a3 + D02 * a4 + h[2] - (j02 * F0 + j12 * F1),
+        b01 * a0 + b11 * a1 + D01 * a2 + D11 * a3 + D12 * a4 + h[3] - (j03 * F0 + j13 * F1),
+        b02 * a0 + b12 * a1 + D02 * a2 + D12 * a3 + D22 * a4 + h[4] - (j04 * F0 + j14 * F1),
+    )
+    mu_dot = (
+        v[0] + j02 * v[2] + j03 * v[3] + j04 * v[4],
+        v[1] + j12 * v[2] + j13 * v[3] + j14 * v[4],
+    )
+    return TaskTerms(mu, mu_dot, (L00, L01, L01, L11), eta, (*j0, *j1), tau_null)
 
 
 def body_wrench_and_joint_torques(tau, psi):
