@@ -8,7 +8,8 @@
 Every block is sampled: the Python blocks compute on demand from held states, and the
 plant side holds the controller's outputs in C++ ZeroOrderHolds (body wrench, joint
 torques), so the continuous integrator never calls Python controller code between
-samples.
+samples. The fused controller (fused_controller.py) keeps its outputs in discrete state
+instead, and the plant is then built without those holds (`holds_outputs`).
 
 Diagram `controller` (named after the law):
     input  q_measured (5), v_measured (5)
@@ -44,6 +45,13 @@ class ControllerHandles:
     model: NominalModel
     trajectory: Trajectory
     python_systems: list
+    # True when the outputs are discrete state (fused): the plant side then needs no holds.
+    holds_outputs: bool = False
+
+
+def holds_its_outputs(scenario: Scenario, law: str) -> bool:
+    """Whether make_controller(scenario, law, ...) gives a controller with held outputs."""
+    return law in CONTROLLERS and scenario.controller.implementation == "fused"
 
 
 def initial_estimate(scenario: Scenario) -> np.ndarray:
@@ -67,7 +75,7 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
 
         fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
         fused.set_name(f"controller_{law.replace('-', '_')}_fused")
-        return ControllerHandles(fused, model, trajectory, [fused])
+        return ControllerHandles(fused, model, trajectory, [fused], holds_outputs=True)
     init = scenario.initial
     b = DiagramBuilder()
     reference = b.AddSystem(DesiredTrajectory(trajectory))

@@ -54,13 +54,17 @@ class AuvmsPlantHandles:
     joint_motors: object
     sensors: object
     hydrodynamics: object | None
-    body_wrench_input: object  # held, then to the ThrustAllocator: body wrench [X, Y, N]_B (3)
-    joint_torque_input: object  # JointMotors torque_command (2), limited then held inside
+    body_wrench_input: object  # (held, then) to the ThrustAllocator: body wrench [X, Y, N]_B (3)
+    joint_torque_input: object  # JointMotors torque_command (2), limited (then held) inside
     python_systems: list
 
 
-def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
-    """Adds the plant and every physical effect; leaves the two command inputs open."""
+def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool = True) -> AuvmsPlantHandles:
+    """Adds the plant and every physical effect; leaves the two command inputs open.
+
+    command_holds=False leaves out the ZeroOrderHolds on the commands, for a controller
+    whose outputs are discrete state already (they hold between samples by themselves).
+    """
     plant, scene_graph = add_auvms_plant(builder)
     params = rigid_body_params(plant)
     state = plant.get_state_output_port()
@@ -76,15 +80,18 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
     # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHolds:
     # the body wrench here, which keeps the Python allocator cached between samples, and
     # the joint torques inside the motor block).
-    wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
-    wrench_hold.set_name("body_wrench_hold")
     allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
     allocator.set_name("thrust_allocator")
-    builder.Connect(wrench_hold.get_output_port(), allocator.GetInputPort("body_wrench_B"))
+    body_wrench_input = allocator.GetInputPort("body_wrench_B")
+    if command_holds:
+        wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
+        wrench_hold.set_name("body_wrench_hold")
+        builder.Connect(wrench_hold.get_output_port(), body_wrench_input)
+        body_wrench_input = wrench_hold.get_input_port()
     thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
     builder.Connect(allocator.GetOutputPort("thrust_command"), thrusters.GetInputPort("thrust_command"))
     builder.Connect(state, thrusters.GetInputPort("state"))
-    motors = builder.AddSystem(JointMotors(scenario.joint_motors, scenario.control_period))
+    motors = builder.AddSystem(JointMotors(scenario.joint_motors, scenario.control_period if command_holds else None))
 
     # Every generalized force the water does not make: tau + d - F.
     forces = [thrusters.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
@@ -130,7 +137,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario) -> AuvmsPlantHandles:
         joint_motors=motors,
         sensors=sensors,
         hydrodynamics=hydrodynamics,
-        body_wrench_input=wrench_hold.get_input_port(),
+        body_wrench_input=body_wrench_input,
         joint_torque_input=motors.GetInputPort("torque_command"),
         python_systems=python_systems,
     )

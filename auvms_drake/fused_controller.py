@@ -4,9 +4,15 @@ The same sample as the block diagram of controllers.py: it calls the same functi
 (trajectory, task_space.task_terms, fuzzy_pid / pid, disturbance_estimator, control_law,
 redundancy) in the same order on the same floats, so its outputs are bit-identical to the
 blocks' (tests/test_fused_controller.py). What it saves is the crossing between Drake and
-Python: one cache computation, three output reads and one update per 10 ms sample instead
-of ~19 Python callbacks and ~35 port evaluations. Use it for batches, where speed matters
-and the diagram's drawing does not (`controller.implementation: fused`).
+Python: one Python call per 10 ms sample (its discrete update) instead of ~19 callbacks
+and ~35 port evaluations. Use it for batches, where speed matters and the diagram's
+drawing does not (`controller.implementation: fused`).
+
+The update at t_k computes the commands from the measurement at t_k and stores them in
+discrete state; the outputs are C++ state output ports, so they hold u_k from t_k to
+t_k+1 by themselves and the plant side needs no ZeroOrderHolds for them
+(`ControllerHandles.holds_outputs`). An initialization event writes u_0 before the first
+update, as the plant-side holds are latched at t = 0 for the blocks.
 
     input  q_measured (5), v_measured (5)     from the sensors
     output body_wrench_B (3)                  N, N, N m: to the thrust allocator
@@ -15,13 +21,13 @@ and the diagram's drawing does not (`controller.implementation: fused`).
     state  (7, FusedState)                    posture integral [psi, th1, th2] (rad s),
                                               feedback integral [x, y] (fuzzy: s; PID: m s),
                                               upsilon [x, y] (N)
+    state  (3), (2), (6)                      the three outputs, held
 """
 
 from __future__ import annotations
 
 from pydrake.common.containers import namedview
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
+from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.control_law import task_force
 from auvms_drake.disturbance_estimator import estimate, upsilon_update
@@ -60,19 +66,15 @@ class FusedController(LeafSystem):
         if self._estimator:
             x0.upsilon_x, x0.upsilon_y = (float(u) for u in initial_estimate)
         self._state = self.DeclareDiscreteState(x0[:])
-        self._cache = self.DeclareCacheEntry(
-            "sample",
-            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._sample),
-            prerequisites_of_calc={self.time_ticket(), self._q.ticket(), self._v.ticket(), self.xd_ticket()},
-        )
-        deps = {self._cache.ticket()}
-        self.DeclareVectorOutputPort("body_wrench_B", 3, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[0]), prerequisites_of_calc=deps)
-        self.DeclareVectorOutputPort("joint_torques", 2, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[1]), prerequisites_of_calc=deps)
-        self.DeclareVectorOutputPort("diagnostics", 6, lambda ctx, out: out.SetFromVector(self._cache.Eval(ctx)[2]), prerequisites_of_calc=deps)
+        self._held = [self.DeclareDiscreteState(n) for n in (3, 2, 6)]
+        for name, group in zip(("body_wrench_B", "joint_torques", "diagnostics"), self._held):
+            self.DeclareStateOutputPort(name, group)
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
+        self.DeclareInitializationDiscreteUpdateEvent(self._latch_outputs)
 
-    def _sample(self, context, value):
-        """Outputs and next state of one sample, in the block diagram's order."""
+    def _sample(self, context):
+        """(wrench, torques, diagnostics, next state) of one sample, in the block
+        diagram's order."""
         self.calls += 1
         q = self._q.Eval(context).tolist()
         v = self._v.Eval(context).tolist()
@@ -98,7 +100,17 @@ class FusedController(LeafSystem):
             if self._estimator else upsilon
         )
         next_state = posture_integral_update(posture, q, self._q_nominal, self._h, self._posture_limit) + next_integral + next_upsilon
-        value.set_value((wrench, torques, [*tau_ct, *S, *tau_dis], next_state))
+        return wrench, torques, [*tau_ct, *S, *tau_dis], next_state
+
+    def _write_outputs(self, discrete_state, outputs):
+        for group, value in zip(self._held, outputs):
+            discrete_state.get_mutable_vector(group).SetFromVector(value)
 
     def _update(self, context, discrete_state):
-        discrete_state.get_mutable_vector(self._state).SetFromVector(self._cache.Eval(context)[3])
+        *outputs, next_state = self._sample(context)
+        self._write_outputs(discrete_state, outputs)
+        discrete_state.get_mutable_vector(self._state).SetFromVector(next_state)
+
+    def _latch_outputs(self, context, discrete_state):
+        # u_0 on the outputs from the start; the controller's own state moves only at samples.
+        self._write_outputs(discrete_state, self._sample(context)[:3])

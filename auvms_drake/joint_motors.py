@@ -20,21 +20,25 @@ from auvms_drake.scenario import JointMotorConfig
 JOINT_SELECTION = np.vstack([np.zeros((3, 2)), np.eye(2)])
 
 
-def JointMotors(cfg: JointMotorConfig, period: float):
-    """The joint-motor block; see the module docstring for its ports."""
+def JointMotors(cfg: JointMotorConfig, period: float | None):
+    """The joint-motor block; see the module docstring for its ports. period=None: no
+    latch, for a command that is discrete state already (it changes only at samples)."""
     builder = DiagramBuilder()
     tmax = np.asarray(cfg.max_torque, dtype=float)
     limit = builder.AddSystem(Saturation(-tmax, tmax))
     limit.set_name("torque_limit")
-    # Latching after the limit keeps Saturation out of every integrator stage.
-    hold = builder.AddSystem(ZeroOrderHold(period, 2))
-    hold.set_name("torque_command_hold")
-    builder.Connect(limit.get_output_port(), hold.get_input_port())
+    command = limit.get_output_port()
+    if period is not None:
+        # Latching after the limit keeps Saturation out of every integrator stage.
+        hold = builder.AddSystem(ZeroOrderHold(period, 2))
+        hold.set_name("torque_command_hold")
+        builder.Connect(command, hold.get_input_port())
+        command = hold.get_output_port()
     lag = builder.AddSystem(FirstOrderLowPassFilter(cfg.time_constant, 2) if cfg.time_constant > 0 else PassThrough(2))
     lag.set_name("motor_dynamics")
     to_force = builder.AddSystem(MatrixGain(JOINT_SELECTION))
     to_force.set_name("joint_to_generalized")
-    builder.Connect(hold.get_output_port(), lag.get_input_port())
+    builder.Connect(command, lag.get_input_port())
     builder.Connect(lag.get_output_port(), to_force.get_input_port())
     builder.ExportInput(limit.get_input_port(), "torque_command")
     builder.ExportOutput(lag.get_output_port(), "torque")

@@ -17,7 +17,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
 from auvms_drake import kinematics
-from auvms_drake.controllers import make_controller
+from auvms_drake.controllers import holds_its_outputs, make_controller
 from auvms_drake.diagram import add_auvms, add_loggers, add_open_loop_commands
 from auvms_drake.plant import initial_configuration
 from auvms_drake.scenario import Scenario
@@ -43,7 +43,7 @@ class BuiltSimulation:
 def build_simulation(scenario: Scenario, controller: str = "none", meshcat=None) -> BuiltSimulation:
     """The full diagram for a scenario, wrapped in an initialized-ready Simulator."""
     builder = DiagramBuilder()
-    handles = add_auvms(builder, scenario)
+    handles = add_auvms(builder, scenario, command_holds=not holds_its_outputs(scenario, controller))
     control = None
     if controller == "none":
         add_open_loop_commands(builder, handles, scenario)
@@ -74,7 +74,8 @@ def add_controller(builder, handles, scenario: Scenario, law: str):
     """Wires the controller sub-diagram between the sensors and the actuators.
 
     The plant side holds the commands (C++ ZeroOrderHolds, diagram.py) and another hold
-    keeps the diagnostics, so nothing evaluates the Python controller between samples.
+    keeps the diagnostics, so nothing evaluates the Python controller between samples;
+    a controller whose outputs are discrete state (fused) needs neither.
     """
     control = make_controller(scenario, law, handles.params)
     ctrl = builder.AddSystem(control.diagram)
@@ -83,10 +84,12 @@ def add_controller(builder, handles, scenario: Scenario, law: str):
     builder.Connect(sensors.GetOutputPort("v_measured"), ctrl.GetInputPort("v_measured"))
     builder.Connect(ctrl.GetOutputPort("body_wrench_B"), handles.body_wrench_input)
     builder.Connect(ctrl.GetOutputPort("joint_torques"), handles.joint_torque_input)
-    diag_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 6))
-    diag_hold.set_name("diagnostics_hold")
-    builder.Connect(ctrl.GetOutputPort("diagnostics"), diag_hold.get_input_port())
-    control.diagnostics_port = diag_hold.get_output_port()
+    control.diagnostics_port = ctrl.GetOutputPort("diagnostics")
+    if not control.holds_outputs:
+        diag_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 6))
+        diag_hold.set_name("diagnostics_hold")
+        builder.Connect(ctrl.GetOutputPort("diagnostics"), diag_hold.get_input_port())
+        control.diagnostics_port = diag_hold.get_output_port()
     handles.python_systems.extend(control.python_systems)
     return control
 
