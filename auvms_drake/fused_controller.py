@@ -80,8 +80,7 @@ class FusedController(LeafSystem):
         v = self._v.Eval(context).tolist()
         x = context.get_discrete_state(self._state).get_value().tolist()
         posture, integral, upsilon = x[0:3], x[3:5], x[5:7]
-        p, pd, pdd = self.trajectory(context.get_time())
-        d = [float(p[0]), float(p[1]), float(pd[0]), float(pd[1]), float(pdd[0]), float(pdd[1])]
+        d = self.trajectory.floats(context.get_time())
         terms = task_terms(self.model, q, v, self._q_nominal, self._kp, self._kd, posture, self._ki)
         mu, mu_dot = terms.mu, terms.mu_dot
         if self.law == "proposed":

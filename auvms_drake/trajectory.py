@@ -122,63 +122,71 @@ def _clamped_spline(times, values):
 
 
 class _Piece:
-    """One segment bound to its start point and start time."""
+    """One segment bound to its start point and start time. Evaluates in plain floats:
+    the controller calls it at every 10 ms sample."""
 
     def __init__(self, segment, start, t0):
         self.t0 = t0
         self.duration = float(segment.duration)
         self.start = np.asarray(start, dtype=float)
         self.segment = segment
+        self.kind = type(segment)
+        self.start_xy = (float(self.start[0]), float(self.start[1]))
         if isinstance(segment, SmoothStep):
-            self.delta = np.asarray(segment.to, dtype=float) - self.start
             self.end = np.asarray(segment.to, dtype=float)
+            self.delta_xy = (float(self.end[0] - self.start[0]), float(self.end[1] - self.start[1]))
         elif isinstance(segment, Arc):
             self.center = np.asarray(segment.center, dtype=float)
             offset = self.start - self.center
             self.radius = float(np.hypot(*offset))
             self.angle0 = math.atan2(offset[1], offset[0])
             self.sweep = math.radians(segment.sweep_deg)
+            self.smooth = segment.profile == "smooth"
             a = self.angle0 + self.sweep
             self.end = self.center + self.radius * np.array([math.cos(a), math.sin(a)])
+            self.center_xy = (float(self.center[0]), float(self.center[1]))
         elif isinstance(segment, Waypoints):
             pts = np.asarray(segment.points, dtype=float)
             self.knots = list(segment.times)
-            self.spline = [_clamped_spline(segment.times, pts[:, k]) for k in range(2)]
+            self.spline = [[tuple(float(c) for c in cell) for cell in _clamped_spline(segment.times, pts[:, k])] for k in range(2)]
             self.end = pts[-1]
         else:
             self.end = self.start
 
     def evaluate(self, t):
-        """(p, v, a) as 2-vectors at absolute time t within this piece."""
+        """(x, y, x', y', x'', y'') at absolute time t within this piece."""
         s = min(max(t - self.t0, 0.0), self.duration)
-        seg = self.segment
-        zero = np.zeros(2)
-        if isinstance(seg, SmoothStep):
+        kind = self.kind
+        if kind is SmoothStep:
             T = self.duration
             f, df, ddf = smooth_step(s / T)
-            return self.start + f * self.delta, (df / T) * self.delta, (ddf / T**2) * self.delta
-        if isinstance(seg, Arc):
+            (x0, y0), (dx, dy) = self.start_xy, self.delta_xy
+            k1, k2 = df / T, ddf / (T * T)
+            return x0 + f * dx, y0 + f * dy, k1 * dx, k1 * dy, k2 * dx, k2 * dy
+        if kind is Arc:
             T = self.duration
-            if seg.profile == "smooth":
+            if self.smooth:
                 f, df, ddf = smooth_step(s / T)
-                ang, w, al = self.angle0 + self.sweep * f, self.sweep * df / T, self.sweep * ddf / T**2
+                ang, w, al = self.angle0 + self.sweep * f, self.sweep * df / T, self.sweep * ddf / (T * T)
             else:
                 ang, w, al = self.angle0 + self.sweep * s / T, self.sweep / T, 0.0
-            e = np.array([math.cos(ang), math.sin(ang)])
-            de = np.array([-e[1], e[0]])
+            c, sn = math.cos(ang), math.sin(ang)
             r = self.radius
-            return self.center + r * e, r * w * de, r * al * de - r * w * w * e
-        if isinstance(seg, Waypoints):
+            cx, cy = self.center_xy
+            # p = c + r e, p' = r w e', p'' = r al e' - r w^2 e, with e' = (-sin, cos)
+            rw, ra, rww = r * w, r * al, r * w * w
+            return cx + r * c, cy + r * sn, -rw * sn, rw * c, -ra * sn - rww * c, ra * c - rww * sn
+        if kind is Waypoints:
             i = min(max(bisect.bisect_right(self.knots, s) - 1, 0), len(self.knots) - 2)
             x = s - self.knots[i]
-            p, v, a = np.zeros(2), np.zeros(2), np.zeros(2)
+            out = []
             for k in range(2):
                 c0, c1, c2, c3 = self.spline[k][i]
-                p[k] = c0 + x * (c1 + x * (c2 + x * c3))
-                v[k] = c1 + x * (2 * c2 + 3 * c3 * x)
-                a[k] = 2 * c2 + 6 * c3 * x
-            return p, v, a
-        return self.start.copy(), zero, zero.copy()
+                out.append((c0 + x * (c1 + x * (c2 + x * c3)), c1 + x * (2 * c2 + 3 * c3 * x), 2 * c2 + 6 * c3 * x))
+            (px, vx, ax), (py, vy, ay) = out
+            return px, py, vx, vy, ax, ay
+        x0, y0 = self.start_xy
+        return x0, y0, 0.0, 0.0, 0.0, 0.0
 
 
 class Trajectory:
@@ -195,15 +203,20 @@ class Trajectory:
         self.end_time = t
         self.starts = [p.t0 for p in self.pieces]
 
-    def __call__(self, t: float):
-        """(position, velocity, acceleration), each a 2-vector, at time t (s)."""
+    def floats(self, t: float):
+        """(x_d, y_d, x_d', y_d', x_d'', y_d'') at time t (s), as plain floats."""
         if not self.pieces:
-            return self.start.copy(), np.zeros(2), np.zeros(2)
+            return float(self.start[0]), float(self.start[1]), 0.0, 0.0, 0.0, 0.0
         if t >= self.end_time:
-            p, _, _ = self.pieces[-1].evaluate(self.end_time)
-            return p, np.zeros(2), np.zeros(2)
+            x, y = self.pieces[-1].evaluate(self.end_time)[:2]
+            return x, y, 0.0, 0.0, 0.0, 0.0
         i = max(bisect.bisect_right(self.starts, t) - 1, 0)
         return self.pieces[i].evaluate(t)
+
+    def __call__(self, t: float):
+        """(position, velocity, acceleration), each a 2-vector, at time t (s)."""
+        d = self.floats(t)
+        return np.array(d[0:2]), np.array(d[2:4]), np.array(d[4:6])
 
     def sample(self, times):
         """Arrays (N x 2) of position, velocity and acceleration at the given times."""

@@ -18,5 +18,4 @@ class DesiredTrajectory(LeafSystem):
         self.DeclareVectorOutputPort("mu_desired", 6, self._calc, prerequisites_of_calc={self.time_ticket()})
 
     def _calc(self, context, output):
-        p, v, a = self.trajectory(context.get_time())
-        output.SetFromVector([p[0], p[1], v[0], v[1], a[0], a[1]])
+        output.SetFromVector(self.trajectory.floats(context.get_time()))

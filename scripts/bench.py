@@ -42,7 +42,7 @@ def controller_arithmetic_us():
         task_terms(model, q, v, nominal, gains, gains, (0.0, 0.0, 0.0), (2.0, 2.0, 2.0))
         infer_scalar(0.37, -0.12)
         infer_scalar(-0.2, 0.5)
-        trajectory(42.0)
+        trajectory.floats(42.0)
 
     number = 5000
     best = min(timeit.repeat(sample, number=number, repeat=7))
