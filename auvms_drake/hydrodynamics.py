@@ -45,62 +45,51 @@ def _link_drag(coeffs, c, s, px, py, rate):
     return -(c * da * ub - s * dn * vb), -(s * da * ub + c * dn * vb), -dw * rate
 
 
-class SchurSolver:
-    """Solves [[A, B], [B', D]] y = r for the 5 x 5 symmetric mass matrix of the AUVMS.
+def schur_factor(A00, A01, A11, B0, B1, D):
+    """Factors of [[A, B], [B', D]] (the AUVMS's symmetric 5 x 5 mass matrix) for
+    `schur_solve`: A^-1, the rows of A^-1 B, and the cofactors and determinant of the
+    Schur complement S = D - B' A^-1 B. A is the 2 x 2 x-y block, B (rows B0, B1) its
+    2 x 3 coupling to (psi, th1, th2), D = (D00, D01, D02, D11, D12, D22) the rest."""
+    D00, D01, D02, D11, D12, D22 = D
+    b00, b01, b02 = B0
+    b10, b11, b12 = B1
+    det = A00 * A11 - A01 * A01
+    i00, i01, i11 = A11 / det, -A01 / det, A00 / det
+    # rows of A^-1 B
+    g00, g01, g02 = i00 * b00 + i01 * b10, i00 * b01 + i01 * b11, i00 * b02 + i01 * b12
+    g10, g11, g12 = i01 * b00 + i11 * b10, i01 * b01 + i11 * b11, i01 * b02 + i11 * b12
+    S00 = D00 - (b00 * g00 + b10 * g10)
+    S01 = D01 - (b00 * g01 + b10 * g11)
+    S02 = D02 - (b00 * g02 + b10 * g12)
+    S11 = D11 - (b01 * g01 + b11 * g11)
+    S12 = D12 - (b01 * g02 + b11 * g12)
+    S22 = D22 - (b02 * g02 + b12 * g12)
+    # cofactors of the symmetric 3 x 3 S
+    k00 = S11 * S22 - S12 * S12
+    k01 = S02 * S12 - S01 * S22
+    k02 = S01 * S12 - S02 * S11
+    dS = S00 * k00 + S01 * k01 + S02 * k02
+    return (i00, i01, i11, b00, b01, b02, b10, b11, b12, g00, g01, g02, g10, g11, g12,
+            k00, k01, k02, S00 * S22 - S02 * S02, S01 * S02 - S00 * S12, S00 * S11 - S01 * S01, dS)
 
-    A is the 2 x 2 x-y block, B its 2 x 3 coupling to (psi, th1, th2), D the 3 x 3 rest
-    (D00, D01, D02, D11, D12, D22). Factors once (A^-1 and the cofactors of the Schur
-    complement S = D - B' A^-1 B), then each solve costs ~40 float operations.
-    """
 
-    __slots__ = ("i00", "i01", "i11", "B0", "B1", "G0", "G1", "k", "dS")
-
-    def __init__(self, A00, A01, A11, B0, B1, D):
-        D00, D01, D02, D11, D12, D22 = D
-        b00, b01, b02 = B0
-        b10, b11, b12 = B1
-        det = A00 * A11 - A01 * A01
-        i00, i01, i11 = A11 / det, -A01 / det, A00 / det
-        # rows of A^-1 B
-        g00, g01, g02 = i00 * b00 + i01 * b10, i00 * b01 + i01 * b11, i00 * b02 + i01 * b12
-        g10, g11, g12 = i01 * b00 + i11 * b10, i01 * b01 + i11 * b11, i01 * b02 + i11 * b12
-        S00 = D00 - (b00 * g00 + b10 * g10)
-        S01 = D01 - (b00 * g01 + b10 * g11)
-        S02 = D02 - (b00 * g02 + b10 * g12)
-        S11 = D11 - (b01 * g01 + b11 * g11)
-        S12 = D12 - (b01 * g02 + b11 * g12)
-        S22 = D22 - (b02 * g02 + b12 * g12)
-        # cofactors of the symmetric 3 x 3 S
-        k00 = S11 * S22 - S12 * S12
-        k01 = S02 * S12 - S01 * S22
-        k02 = S01 * S12 - S02 * S11
-        self.k = (k00, k01, k02, S00 * S22 - S02 * S02, S01 * S02 - S00 * S12, S00 * S11 - S01 * S01)
-        self.dS = S00 * k00 + S01 * k01 + S02 * k02
-        self.i00, self.i01, self.i11, self.B0, self.B1 = i00, i01, i11, B0, B1
-        self.G0, self.G1 = (g00, g01, g02), (g10, g11, g12)
-
-    def __call__(self, r):
-        """y (tuple of 5) with M y = r."""
-        r0, r1, r2, r3, r4 = r
-        b00, b01, b02 = self.B0
-        b10, b11, b12 = self.B1
-        y0 = self.i00 * r0 + self.i01 * r1
-        y1 = self.i01 * r0 + self.i11 * r1
-        z0 = r2 - (b00 * y0 + b10 * y1)
-        z1 = r3 - (b01 * y0 + b11 * y1)
-        z2 = r4 - (b02 * y0 + b12 * y1)
-        k00, k01, k02, k11, k12, k22 = self.k
-        dS = self.dS
-        a2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
-        a3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
-        a4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
-        g00, g01, g02 = self.G0
-        g10, g11, g12 = self.G1
-        return (
-            y0 - (g00 * a2 + g01 * a3 + g02 * a4),
-            y1 - (g10 * a2 + g11 * a3 + g12 * a4),
-            a2, a3, a4,
-        )
+def schur_solve(factors, r0, r1, r2, r3, r4):
+    """y (tuple of 5) with M y = r, from schur_factor(M's blocks); ~40 float operations."""
+    (i00, i01, i11, b00, b01, b02, b10, b11, b12, g00, g01, g02, g10, g11, g12,
+     k00, k01, k02, k11, k12, k22, dS) = factors
+    y0 = i00 * r0 + i01 * r1
+    y1 = i01 * r0 + i11 * r1
+    z0 = r2 - (b00 * y0 + b10 * y1)
+    z1 = r3 - (b01 * y0 + b11 * y1)
+    z2 = r4 - (b02 * y0 + b12 * y1)
+    a2 = (k00 * z0 + k01 * z1 + k02 * z2) / dS
+    a3 = (k01 * z0 + k11 * z1 + k12 * z2) / dS
+    a4 = (k02 * z0 + k12 * z1 + k22 * z2) / dS
+    return (
+        y0 - (g00 * a2 + g01 * a3 + g02 * a4),
+        y1 - (g10 * a2 + g11 * a3 + g12 * a4),
+        a2, a3, a4,
+    )
 
 
 class HullAddedMassFastPath:
@@ -233,8 +222,9 @@ class HullAddedMassFastPath:
         t0, t1, t2, t3, t4 = tau
         C0, C1, C2, C3, C4 = Cv
         # ---- solve (M + K) v' = tau + f - C v - b by the Schur complement of A
-        acc0, acc1, acc2, _, _ = SchurSolver(A00, A01, A11, B0, B1, D)(
-            (t0 + f0 - C0 - b0, t1 + f1 - C1 - b1, t2 + f2 - C2 - b2, t3 + f3 - C3, t4 + f4 - C4)
+        acc0, acc1, acc2, _, _ = schur_solve(
+            schur_factor(A00, A01, A11, B0, B1, D),
+            t0 + f0 - C0 - b0, t1 + f1 - C1 - b1, t2 + f2 - C2 - b2, t3 + f3 - C3, t4 + f4 - C4,
         )
 
         # ---- tau_A = -K v' - b, K on (x, y, psi) only
@@ -249,7 +239,7 @@ class HullAddedMassFastPath:
 
 
 def assemble_mass_matrix(A00, A01, A11, B0, B1, D):
-    """The 5 x 5 matrix [[A, B], [B', D]] from the blocks SchurSolver takes."""
+    """The 5 x 5 matrix [[A, B], [B', D]] from the blocks schur_factor takes."""
     D00, D01, D02, D11, D12, D22 = D
     return np.array(
         [

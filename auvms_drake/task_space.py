@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from auvms_drake.hydrodynamics import HullAddedMassFastPath, SchurSolver, assemble_mass_matrix
+from auvms_drake.hydrodynamics import HullAddedMassFastPath, assemble_mass_matrix, schur_factor, schur_solve
 from auvms_drake.joint_friction import friction_torque
 from auvms_drake.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig, JointFrictionConfig
@@ -85,7 +85,7 @@ class NominalModel:
 
     def blocks_and_bias(self, q, v):
         """((A00, A01, A11, B0, B1, D), h^) at measured q, v: the blocks of M^ as
-        hydrodynamics.SchurSolver takes them, and h^ (list of 5) with friction."""
+        hydrodynamics.schur_factor takes them, and h^ (list of 5) with friction."""
         A00, A01, A11, B0, B1, D, f, Cv, b = self._fast.terms(list(q) + list(v), (0.0, 0.0))
         h = [Cv[0] + b[0] - f[0], Cv[1] + b[1] - f[1], Cv[2] + b[2] - f[2], Cv[3] - f[3], Cv[4] - f[4]]
         if self.friction is not None:
@@ -147,7 +147,7 @@ def _end_effector_rows(q, v, p: RigidBodyParams):
 def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0.0, 0.0, 0.0), ki=(0.0, 0.0, 0.0)) -> TaskTerms:
     """Task-space model and the projected posture force at (q, v).
 
-    Solves with the factored M^ (hydrodynamics.SchurSolver): X = M^-1 J' gives
+    Solves with the factored M^ (hydrodynamics.schur_factor): X = M^-1 J' gives
     Lambda = (J X)^-1, x_h = M^-1 h^ gives eta = Lambda (J x_h - Jdot v). The posture force
     is inverse dynamics in the null space, tau_0 = M^ a_0 + h^, with a_0 = -Kp e - Kd e' -
     Ki integral(e) on [psi, th1, th2] and its vehicle part chosen so that J a_0 = 0; h^
@@ -159,10 +159,10 @@ def task_terms(model: NominalModel, q, v, q_nominal, kp, kd, posture_integral=(0
     v = v if isinstance(v, list) else [float(x) for x in v]
     blocks, h = model.blocks_and_bias(q, v)
     A00, A01, A11, B0, B1, D = blocks
-    solve = SchurSolver(*blocks)
+    factors = schur_factor(*blocks)
     mu, j0, j1, jdv = _end_effector_rows(q, v, model.params)
 
-    X0, X1, xh = solve(j0), solve(j1), solve(h)
+    X0, X1, xh = schur_solve(factors, *j0), schur_solve(factors, *j1), schur_solve(factors, *h)
     # J's x, y columns are the identity: j0 = [1, 0, j02, j03, j04], j1 = [0, 1, j12, j13, j14].
     _, _, j02, j03, j04 = j0
     _, _, j12, j13, j14 = j1
