@@ -11,7 +11,7 @@ This block runs at every integrator stage, so it has a hand-expanded scalar path
 Jacobian columns are computed once and shared by drag, M(q), C(q, v) v and the Schur
 complement solve of (M + K) v' = rhs. Tests hold it equal to the general laws
 `drag_generalized_force` + `added_mass_force` (1e-10), which are used when the links carry
-added mass. The fast path costs 5.4 us per call in `timeit`, the general laws 70 us (the
+added mass. The fast path costs 4.9 us per call in `timeit`, the general laws 70 us (the
 paper case, same state); `scripts/bench_plant.py` measures the whole run.
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
