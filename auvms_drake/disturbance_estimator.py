@@ -67,7 +67,8 @@ class DisturbanceEstimator(LeafSystem):
 
     def _update(self, context, discrete_state):
         upsilon = context.get_discrete_state(self._upsilon).get_value().tolist()
-        discrete_state.get_mutable_vector(self._upsilon).SetFromVector(
+        discrete_state.set_value(
+            self._upsilon,
             upsilon_update(
                 upsilon, self._gamma, self._kappa, self._h, self._tau_ct.Eval(context).tolist(),
                 self._mu_dot.Eval(context).tolist(), self._inertia.Eval(context).tolist(),

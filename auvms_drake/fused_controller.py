@@ -103,12 +103,12 @@ class FusedController(LeafSystem):
 
     def _write_outputs(self, discrete_state, outputs):
         for group, value in zip(self._held, outputs):
-            discrete_state.get_mutable_vector(group).SetFromVector(value)
+            discrete_state.set_value(group, value)
 
     def _update(self, context, discrete_state):
         *outputs, next_state = self._sample(context)
         self._write_outputs(discrete_state, outputs)
-        discrete_state.get_mutable_vector(self._state).SetFromVector(next_state)
+        discrete_state.set_value(self._state, next_state)
 
     def _latch_outputs(self, context, discrete_state):
         # u_0 on the outputs from the start; the controller's own state moves only at samples.

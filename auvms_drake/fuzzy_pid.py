@@ -73,7 +73,8 @@ class FuzzyPID(LeafSystem):
 
     def _update(self, context, discrete_state):
         integral = context.get_discrete_state(self._integral).get_value().tolist()
-        discrete_state.get_mutable_vector(self._integral).SetFromVector(
+        discrete_state.set_value(
+            self._integral,
             fuzzy_integral_update(self._cfg, self._h, integral, self._fuzzy(context))
         )
 

@@ -55,4 +55,4 @@ class PIDFeedback(LeafSystem):
     def _update(self, context, discrete_state):
         e, _ = self._errors(context)
         z = context.get_discrete_state(self._integral).get_value().tolist()
-        discrete_state.get_mutable_vector(self._integral).SetFromVector(pid_integral_update(self._g, self._h, z, e))
+        discrete_state.set_value(self._integral, pid_integral_update(self._g, self._h, z, e))

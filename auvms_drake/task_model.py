@@ -68,7 +68,8 @@ class NominalTaskModel(LeafSystem):
     def _update(self, context, discrete_state):
         q = self._q.Eval(context).tolist()
         integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
-        discrete_state.get_mutable_vector(self._posture_integral).SetFromVector(
+        discrete_state.set_value(
+            self._posture_integral,
             posture_integral_update(integral, q, self._q_nominal, self._h, self._limit)
         )
 
