@@ -81,7 +81,6 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
     # the body wrench here, which keeps the Python allocator cached between samples, and
     # the joint torques inside the motor block).
     allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
-    allocator.set_name("thrust_allocator")
     body_wrench_input = allocator.GetInputPort("body_wrench_B")
     if command_holds:
         wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
@@ -126,7 +125,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
     sensors = builder.AddSystem(Sensors(scenario.sensors))
     builder.Connect(state, sensors.GetInputPort("state"))
 
-    python_systems = [s for s in (allocator, hydrodynamics) if s is not None]
+    python_systems = [s for s in (allocator.GetSubsystemByName("thrust_allocation"), hydrodynamics) if s is not None]
     return AuvmsPlantHandles(
         plant=plant,
         scene_graph=scene_graph,

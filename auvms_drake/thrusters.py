@@ -1,6 +1,7 @@
 """Thrusters: allocation, limits, first-order dynamics, and the force on the hull.
 
-Block `ThrustAllocator` (Python LeafSystem, a pure function of its input):
+Block `ThrustAllocator` (Diagram: a Python LeafSystem `thrust_allocation`, a pure
+function of its input, and a C++ Demultiplexer):
     input  body_wrench_B (3)     desired [X, Y, N] on the hull, N and N m, frame B; a held
                                  (sampled) or constant signal, so the allocation is
                                  computed once per sample and cached in between
@@ -19,20 +20,19 @@ Block `Thrusters` (Diagram of C++ blocks):
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import DiagramBuilder, LeafSystem, ValueProducer
-from pydrake.systems.primitives import FirstOrderLowPassFilter, PassThrough
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Demultiplexer, FirstOrderLowPassFilter, PassThrough
 
 from auvms_drake.allocation import allocate, allocation_matrix
 from auvms_drake.scenario import ThrusterConfig
 from auvms_drake.symbolic_block import symbolic_block
 
 
-class ThrustAllocator(LeafSystem):
-    """Allocation of a body wrench to the thrusters (see module docstring).
+class ThrustAllocation(LeafSystem):
+    """The allocation as one output [f (n), saturation scale]: one Python call per sample.
 
-    Both outputs depend on the input port alone (not on time or state), so Drake keeps
-    them cached while the held command does not change: the integrator's stages between
+    The output depends on the input port alone (not on time or state), so Drake keeps it
+    cached while the held command does not change: the integrator's stages between
     samples cost no Python call.
     """
 
@@ -40,25 +40,34 @@ class ThrustAllocator(LeafSystem):
         super().__init__()
         self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units)).tolist()
         self._max = cfg.max_thrust
-        n = len(cfg.units)
         self.calls = 0
         self._wrench = self.DeclareVectorInputPort("body_wrench_B", 3)
-        self._cache = self.DeclareCacheEntry(
-            "allocation",
-            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._allocate),
-            prerequisites_of_calc={self._wrench.ticket()},
-        )
-        deps = {self._cache.ticket()}
         self.DeclareVectorOutputPort(
-            "thrust_command", n, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]), prerequisites_of_calc=deps
-        )
-        self.DeclareVectorOutputPort(
-            "saturation_scale", 1, lambda c, o: o.SetAtIndex(0, self._cache.Eval(c)[1]), prerequisites_of_calc=deps
+            "allocation", len(cfg.units) + 1, self._allocate, prerequisites_of_calc={self._wrench.ticket()}
         )
 
-    def _allocate(self, context, value):
+    def _allocate(self, context, output):
         self.calls += 1
-        value.set_value(allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max))
+        thrusts, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
+        output.SetFromVector([*thrusts, scale])
+
+
+def ThrustAllocator(cfg: ThrusterConfig):
+    """The allocator block; see the module docstring for its ports."""
+    n = len(cfg.units)
+    builder = DiagramBuilder()
+    allocation = builder.AddSystem(ThrustAllocation(cfg))
+    allocation.set_name("thrust_allocation")
+    # A C++ split into the two named outputs: cheaper than a second Python output port.
+    split = builder.AddSystem(Demultiplexer([n, 1]))
+    split.set_name("split_thrusts_and_scale")
+    builder.Connect(allocation.get_output_port(), split.get_input_port())
+    builder.ExportInput(allocation.get_input_port(), "body_wrench_B")
+    builder.ExportOutput(split.get_output_port(0), "thrust_command")
+    builder.ExportOutput(split.get_output_port(1), "saturation_scale")
+    diagram = builder.Build()
+    diagram.set_name("thrust_allocator")
+    return diagram
 
 
 def thrust_generalized_force(psi, thrusts, B):
