@@ -283,14 +283,14 @@ class Hydrodynamics(LeafSystem):
         self.calls += 1
         x = self._state.Eval(context).tolist()
         current = self._current.Eval(context).tolist()
+        if self._bodies and self._fast is not None:  # the paper's case, at every stage
+            output.SetFromVector(self._fast(x, current, self._tau_applied.Eval(context).tolist()))
+            return
         force = [0.0] * 5
         if not self._bodies:  # drag only: the applied forces do not matter
             if self._drag is not None:
                 force = drag_generalized_force(x[:5], x[5:], current, self._drag, self._params, SCALAR_OPS)
             output.SetFromVector(force)
-            return
-        if self._fast is not None:
-            output.SetFromVector(self._fast(x, current, self._tau_applied.Eval(context).tolist()))
             return
         if self._drag is not None:
             force = drag_generalized_force(x[:5], x[5:], current, self._drag, self._params, SCALAR_OPS)

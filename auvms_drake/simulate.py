@@ -132,7 +132,7 @@ def _install_divergence_monitor(simulator, plant):
     def monitor(root_context):
         v = plant.GetVelocities(plant_context)
         # One dot product per step: NaN fails the comparison too.
-        if float(v @ v) < limit:
+        if v.dot(v) < limit:
             return ok
         return EventStatus.Failed(plant, f"state not finite or faster than {DIVERGENCE_SPEED:g}")
 
