@@ -39,6 +39,9 @@ CONTROLLERS = ("proposed", "nl-pid", "l-pid", "none")
 def _resolved_scenario(args):
     scenario = load_scenario(args.scenario)
     overrides = list(args.set or [])
+    if getattr(args, "implementation", None) is not None:
+        # First, so that an explicit --set controller.implementation=... still wins.
+        overrides.insert(0, f"controller.implementation={args.implementation}")
     if getattr(args, "duration", None) is not None:
         overrides.append(f"duration={args.duration!r}")
     if getattr(args, "seed", None) is not None:
@@ -241,6 +244,11 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--retry-failed", action="store_true", help="with --resume, also rerun runs that failed")
         p.add_argument("--quiet", action="store_true", help="no progress line")
         p.add_argument("--summarize", action="store_true", help="run nothing: rewrite the summary from the runs in --out")
+        p.add_argument(
+            "--implementation", choices=("fused", "blocks"), default="fused",
+            help="controller implementation of every run, replacing the scenario's (default: fused; "
+            "the outputs are bit-identical, fused is ~1.6x faster per run)",
+        )
 
     sw = sub.add_parser("sweep", help="vary scenario values over a grid (the paper's Figs. 14-16)")
     batch_args(sw, "out/sweep")

@@ -179,6 +179,23 @@ def test_cli_batch_errors_are_one_line(tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+def test_batches_run_the_fused_controller_unless_told_and_it_changes_nothing(tmp_path):
+    from auvms_drake.cli import main
+
+    def sweep(out, *extra):
+        args = ["sweep", "--param", "controller.Kc=5,20", "--controllers", "proposed", "--duration", "1.5",
+                "--workers", "1", "--quiet", "--out", str(tmp_path / out), *extra]
+        assert main(args) == 0
+        dumped = load_scenario(str(tmp_path / out / "scenario.yaml")).controller.implementation
+        return dumped, comparable(read_results(tmp_path / out / RESULTS).values())
+
+    fused, by_default = sweep("default")
+    blocks, with_blocks = sweep("blocks", "--implementation", "blocks")
+    explicit, with_set = sweep("set", "--set", "controller.implementation=blocks")
+    assert (fused, blocks, explicit) == ("fused", "blocks", "blocks")
+    assert by_default == with_blocks == with_set  # bit-identical outputs, so identical metrics
+
+
 def test_a_dead_worker_costs_only_its_run(tmp_path):
     import multiprocessing
     import threading
