@@ -6,7 +6,9 @@ to the last record written, and prints and saves JSON (default
 scripts/results/bench_batch.json) with runs/min and the speed-up. Target (issue 4):
 >= 1.8x with 2 workers on the 2-core machine.
 
-    python scripts/bench_batch.py [--runs 16] [--duration 60] [--workers 1,2] [--out FILE]
+    python scripts/bench_batch.py [--runs 16] [--duration 60] [--workers 1,2] [--implementation fused] [--out FILE]
+
+The controller implementation defaults to fused, as in `auvms sweep` and `auvms montecarlo`.
 """
 
 import argparse
@@ -37,9 +39,12 @@ def main():
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--workers", default="1,2")
     parser.add_argument("--controller", default="proposed")
+    parser.add_argument("--implementation", choices=("fused", "blocks"), default="fused")
     parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench_batch.json"))
     args = parser.parse_args()
-    scenario = apply_overrides(load_scenario("paper"), [f"duration={args.duration}"])
+    scenario = apply_overrides(
+        load_scenario("paper"), [f"duration={args.duration}", f"controller.implementation={args.implementation}"]
+    )
     specs = montecarlo_specs(scenario, [args.controller], args.runs)
     results = [throughput(specs, int(w)) for w in args.workers.split(",")]
     base = results[0]["runs_per_minute"]
@@ -47,7 +52,8 @@ def main():
         r["speedup"] = r["runs_per_minute"] / base
     save_and_print(
         {
-            "benchmark": f"{args.runs} Monte Carlo draws, {args.controller} controller, {args.duration:g} s each, local process pool",
+            "benchmark": f"{args.runs} Monte Carlo draws, {args.controller} controller ({args.implementation}), "
+            f"{args.duration:g} s each, local process pool",
             "results": results,
             "target_speedup_2_workers": 1.8,
             "machine": machine_info(),
