@@ -9,7 +9,7 @@ Every block is sampled: the Python blocks compute on demand from held states, an
 plant side holds the controller's outputs in C++ ZeroOrderHolds (body wrench, joint
 torques), so the continuous integrator never calls Python controller code between
 samples. The fused controller (fused_controller.py) keeps its outputs in discrete state
-instead, and the plant is then built without those holds (`holds_outputs`).
+instead, and the plant is then built without those holds (`holds_its_outputs`).
 
 Diagram `controller` (named after the law):
     input  q_measured (5), v_measured (5)
@@ -45,12 +45,11 @@ class ControllerHandles:
     model: NominalModel
     trajectory: Trajectory
     python_systems: list
-    # True when the outputs are discrete state (fused): the plant side then needs no holds.
-    holds_outputs: bool = False
 
 
 def holds_its_outputs(scenario: Scenario, law: str) -> bool:
-    """Whether make_controller(scenario, law, ...) gives a controller with held outputs."""
+    """Whether make_controller(scenario, law, ...) gives a controller whose outputs are
+    discrete state (fused): the plant side then needs no holds on them."""
     return law in CONTROLLERS and scenario.controller.implementation == "fused"
 
 
@@ -75,7 +74,7 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
 
         fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
         fused.set_name(f"controller_{law.replace('-', '_')}_fused")
-        return ControllerHandles(fused, model, trajectory, [fused], holds_outputs=True)
+        return ControllerHandles(fused, model, trajectory, [fused])
     init = scenario.initial
     b = DiagramBuilder()
     reference = b.AddSystem(DesiredTrajectory(trajectory))

@@ -89,16 +89,23 @@ def run_figures(series, directory, label="proposed") -> list[pathlib.Path]:
     fig.suptitle(f"Fig. 12 - task-space positions and errors ({label})")
     written.append(save_figure(fig, d / "fig12_task_space.png"))
 
-    fig, ax = plt.subplots(figsize=(5.5, 5.5))
-    ax.plot(series["ee_desired"][:, 0], series["ee_desired"][:, 1], "k--", label="desired")
-    ax.plot(series["ee"][:, 0], series["ee"][:, 1], color=COLORS.get(label), label=label)
+    fig = _path_figure(series["ee_desired"], {label: series["ee"]}, "Fig. 13 - end-effector path", 5.5, 1.5)
+    written.append(save_figure(fig, d / "fig13_xy_path.png"))
+    return written
+
+
+def _path_figure(desired, paths: dict, title: str, size: float, lw: float):
+    """The desired end-effector path (dashed) and each named actual path, in W, to scale."""
+    fig, ax = plt.subplots(figsize=(size, size))
+    ax.plot(desired[:, 0], desired[:, 1], "k--", label="desired")
+    for name, ee in paths.items():
+        ax.plot(ee[:, 0], ee[:, 1], color=COLORS.get(name), label=name, lw=lw)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.legend()
-    ax.set_title("Fig. 13 - end-effector path")
-    written.append(save_figure(fig, d / "fig13_xy_path.png"))
-    return written
+    ax.set_title(title)
+    return fig
 
 
 def overlay_figures(runs: dict, directory) -> list[pathlib.Path]:
@@ -122,15 +129,8 @@ def overlay_figures(runs: dict, directory) -> list[pathlib.Path]:
         ax.set_title(title)
         written.append(save_figure(fig, d / filename))
 
-    fig, ax = plt.subplots(figsize=(6, 6))
-    first = next(iter(runs.values()))
-    ax.plot(first["ee_desired"][:, 0], first["ee_desired"][:, 1], "k--", label="desired")
-    for name, s in runs.items():
-        ax.plot(s["ee"][:, 0], s["ee"][:, 1], color=COLORS.get(name), label=name, lw=1)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.legend()
-    ax.set_title("End-effector paths (cf. Fig. 13)")
+    desired = next(iter(runs.values()))["ee_desired"]
+    paths = {name: s["ee"] for name, s in runs.items()}
+    fig = _path_figure(desired, paths, "End-effector paths (cf. Fig. 13)", 6, 1)
     written.append(save_figure(fig, d / "overlay_xy_path.png"))
     return written

@@ -11,7 +11,7 @@ drawing does not (`controller.implementation: fused`).
 The update at t_k computes the commands from the measurement at t_k and stores them in
 discrete state; the outputs are C++ state output ports, so they hold u_k from t_k to
 t_k+1 by themselves and the plant side needs no ZeroOrderHolds for them
-(`ControllerHandles.holds_outputs`). An initialization event writes u_0 before the first
+(`controllers.holds_its_outputs`). An initialization event writes u_0 before the first
 update, as the plant-side holds are latched at t = 0 for the blocks.
 
     input  q_measured (5), v_measured (5)     from the sensors

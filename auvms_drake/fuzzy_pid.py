@@ -19,6 +19,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from auvms_drake.fuzzy import infer_scalar
+from auvms_drake.pid import clipped_integral_step
 from auvms_drake.scenario import FuzzyPIDConfig
 
 
@@ -34,8 +35,7 @@ def fuzzy_feedback(cfg: FuzzyPIDConfig, u, integral):
 
 def fuzzy_integral_update(cfg: FuzzyPIDConfig, h, integral, u):
     """I[k+1] = clip(I[k] + h u_f, +/- integral_limit), the anti-windup."""
-    limit = cfg.integral_limit
-    return [min(max(integral[i] + h * u[i], -limit), limit) for i in range(2)]
+    return clipped_integral_step(integral, h, u, cfg.integral_limit)
 
 
 class FuzzyPID(LeafSystem):

@@ -102,7 +102,6 @@ class HullAddedMassFastPath:
 
     def __init__(self, drag: HydrodynamicDragConfig | None, hull_added, params: RigidBodyParams):
         p = params
-        self.p = p
         self.drag = drag is not None
         d = drag or HydrodynamicDragConfig(link1=[0, 0, 0], link2=[0, 0, 0])
         self.hull = (d.Xu, d.Xuu, d.Yv, d.Yvv, d.Yr, d.Yrr, d.Nv, d.Nvv, d.Nr, d.Nrr)

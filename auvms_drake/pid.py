@@ -24,10 +24,17 @@ def pid_feedback(g: PIDGains, e, de, z):
     return [g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)]
 
 
+def clipped_integral_step(integral, h, rate, limit):
+    """Forward Euler with anti-windup, per entry: clip(I + h rate, -limit, limit).
+
+    The one integrator of every PID-like loop here: this feedback, the fuzzy PID's
+    integral of u_f and the null-space posture loop."""
+    return [min(max(z + h * r, -limit), limit) for z, r in zip(integral, rate)]
+
+
 def pid_integral_update(g: PIDGains, h, z, e):
     """z[k+1] = clip(z[k] + h e, +/- integral_limit)."""
-    limit = g.integral_limit
-    return [min(max(z[i] + h * e[i], -limit), limit) for i in range(2)]
+    return clipped_integral_step(z, h, e, g.integral_limit)
 
 
 class PIDFeedback(LeafSystem):

@@ -85,7 +85,7 @@ def add_controller(builder, handles, scenario: Scenario, law: str):
     builder.Connect(ctrl.GetOutputPort("body_wrench_B"), handles.body_wrench_input)
     builder.Connect(ctrl.GetOutputPort("joint_torques"), handles.joint_torque_input)
     control.diagnostics_port = ctrl.GetOutputPort("diagnostics")
-    if not control.holds_outputs:
+    if not holds_its_outputs(scenario, law):
         diag_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 6))
         diag_hold.set_name("diagnostics_hold")
         builder.Connect(ctrl.GetOutputPort("diagnostics"), diag_hold.get_input_port())

@@ -16,12 +16,14 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
+from auvms_drake.pid import clipped_integral_step
 from auvms_drake.task_space import NominalModel, task_terms, wrap_angle
 
 
 def posture_integral_update(integral, q, q_nominal, h, limit):
     """Forward Euler on the (psi, th1, th2) posture error, clipped to +/- limit (rad s)."""
-    return [min(max(integral[i] + h * wrap_angle(q[2 + i] - q_nominal[i]), -limit), limit) for i in range(3)]
+    errors = [wrap_angle(q[2 + i] - q_nominal[i]) for i in range(3)]
+    return clipped_integral_step(integral, h, errors, limit)
 
 
 class NominalTaskModel(LeafSystem):

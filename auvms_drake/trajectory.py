@@ -128,30 +128,29 @@ class _Piece:
     def __init__(self, segment, start, t0):
         self.t0 = t0
         self.duration = float(segment.duration)
-        self.start = np.asarray(start, dtype=float)
-        self.segment = segment
+        start = np.asarray(start, dtype=float)
         self.kind = type(segment)
-        self.start_xy = (float(self.start[0]), float(self.start[1]))
+        self.start_xy = (float(start[0]), float(start[1]))
         if isinstance(segment, SmoothStep):
             self.end = np.asarray(segment.to, dtype=float)
-            self.delta_xy = (float(self.end[0] - self.start[0]), float(self.end[1] - self.start[1]))
+            self.delta_xy = (float(self.end[0] - start[0]), float(self.end[1] - start[1]))
         elif isinstance(segment, Arc):
-            self.center = np.asarray(segment.center, dtype=float)
-            offset = self.start - self.center
+            center = np.asarray(segment.center, dtype=float)
+            offset = start - center
             self.radius = float(np.hypot(*offset))
             self.angle0 = math.atan2(offset[1], offset[0])
             self.sweep = math.radians(segment.sweep_deg)
             self.smooth = segment.profile == "smooth"
             a = self.angle0 + self.sweep
-            self.end = self.center + self.radius * np.array([math.cos(a), math.sin(a)])
-            self.center_xy = (float(self.center[0]), float(self.center[1]))
+            self.end = center + self.radius * np.array([math.cos(a), math.sin(a)])
+            self.center_xy = (float(center[0]), float(center[1]))
         elif isinstance(segment, Waypoints):
             pts = np.asarray(segment.points, dtype=float)
             self.knots = list(segment.times)
             self.spline = [[tuple(float(c) for c in cell) for cell in _clamped_spline(segment.times, pts[:, k])] for k in range(2)]
             self.end = pts[-1]
         else:
-            self.end = self.start
+            self.end = start
 
     def evaluate(self, t):
         """(x, y, x', y', x'', y'') at absolute time t within this piece."""
