@@ -100,7 +100,9 @@ def _path_figure(desired, paths: dict, title: str, size: float, lw: float):
     ax.plot(desired[:, 0], desired[:, 1], "k--", label="desired")
     for name, ee in paths.items():
         ax.plot(ee[:, 0], ee[:, 1], color=COLORS.get(name), label=name, lw=lw)
-    ax.set_aspect("equal")
+    # Equal scales by widening the limits, not by shrinking the box: a short, nearly
+    # straight path would otherwise leave a sliver of an axes with overlapping ticks.
+    ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.legend()
