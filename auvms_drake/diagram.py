@@ -79,7 +79,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
 
     # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHolds:
     # the body wrench here, which keeps the Python allocator cached between samples, and
-    # the joint torques inside the motor block).
+    # the joint torques inside the motor block), unless the controller holds them itself.
     allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
     body_wrench_input = allocator.GetInputPort("body_wrench_B")
     if command_holds:

@@ -4,7 +4,8 @@ Block `JointMotors` (Diagram of C++ blocks):
     input  torque_command (2)     N m on th1, th2
     output torque (2)             T tau' = sat(tau_cmd[k]) - tau   (T = 0: no lag), the
                                   limited command latched every control period (the
-                                  motor drivers' command interface)
+                                  motor drivers' command interface; a command that is
+                                  already discrete state is not latched again)
     output generalized_force (5)  [0, 0, 0, tau1, tau2]
 """
 
