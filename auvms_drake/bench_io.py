@@ -25,9 +25,10 @@ def save_and_print(result: dict, out) -> None:
 def reference_workload_s(n: int = 3_000_000) -> float:
     """Seconds for a fixed pure-Python float loop, the machine's speed at that moment.
 
-    Wall times on the development machine (a shared virtual machine) drift by up to 2x
-    over minutes; each benchmark repeat records this figure just before it runs, so a
-    slow repeat can be told from a slow build.
+    Wall times on the development machine (a shared virtual machine) drift by up to 1.6x
+    over minutes; each benchmark repeat records this figure just before it runs. It
+    flags grossly slow moments of the machine, but does not track the whole drift (see
+    the README's Performance section).
     """
     start = time.perf_counter()
     acc, x = 0.0, 1.0
