@@ -59,7 +59,6 @@ class FusedController(LeafSystem):
         self._estimator = c.estimator.enabled
         self._gamma = [float(g) for g in c.Gamma]
         self._kappa = c.estimator.s_coupling
-        self.calls = 0
         self._q = self.DeclareVectorInputPort("q_measured", 5)
         self._v = self.DeclareVectorInputPort("v_measured", 5)
         x0 = FusedState.Zero()
@@ -75,7 +74,6 @@ class FusedController(LeafSystem):
     def _sample(self, context):
         """(wrench, torques, diagnostics, next state) of one sample, in the block
         diagram's order."""
-        self.calls += 1
         q = self._q.Eval(context).tolist()
         v = self._v.Eval(context).tolist()
         x = context.get_discrete_state(self._state).get_value().tolist()

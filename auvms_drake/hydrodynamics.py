@@ -271,7 +271,6 @@ class Hydrodynamics(LeafSystem):
         self._fast = None
         if set(self._bodies) <= {"hull"}:
             self._fast = HullAddedMassFastPath(self._drag, self._bodies.get("hull", (0.0, 0.0, 0.0)), params)
-        self.calls = 0
         self._state = self.DeclareVectorInputPort("state", 10)
         self._current = self.DeclareVectorInputPort("current_W", 2)
         self._tau_applied = self.DeclareVectorInputPort("tau_applied", 5)
@@ -281,7 +280,6 @@ class Hydrodynamics(LeafSystem):
         )
 
     def _calc(self, context, output):
-        self.calls += 1
         x = self._state.Eval(context).tolist()
         current = self._current.Eval(context).tolist()
         if self._bodies and self._fast is not None:  # the paper's case, at every stage

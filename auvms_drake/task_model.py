@@ -34,7 +34,6 @@ class NominalTaskModel(LeafSystem):
         self._kp, self._kd, self._ki = list(kp), list(kd), list(ki)
         self._limit = integral_limit
         self._h = period
-        self.calls = 0
         self._q = self.DeclareVectorInputPort("q_measured", 5)
         self._v = self.DeclareVectorInputPort("v_measured", 5)
         # Integral of the posture error (rad s), forward Euler at the control period.
@@ -58,7 +57,6 @@ class NominalTaskModel(LeafSystem):
             self.DeclareVectorOutputPort(name, size, self._make_output(get), prerequisites_of_calc=deps)
 
     def _compute(self, context, value):
-        self.calls += 1
         integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
         value.set_value(
             task_terms(

@@ -40,14 +40,12 @@ class ThrustAllocation(LeafSystem):
         super().__init__()
         self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units)).tolist()
         self._max = cfg.max_thrust
-        self.calls = 0
         self._wrench = self.DeclareVectorInputPort("body_wrench_B", 3)
         self.DeclareVectorOutputPort(
             "allocation", len(cfg.units) + 1, self._allocate, prerequisites_of_calc={self._wrench.ticket()}
         )
 
     def _allocate(self, context, output):
-        self.calls += 1
         thrusts, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
         output.SetFromVector([*thrusts, scale])
 

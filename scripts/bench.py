@@ -2,7 +2,7 @@
 
 Prints and saves JSON (default scripts/results/bench.json): wall time of
 Simulator.AdvanceTo (best of --repeat), real-time factor, integrator steps, calls per
-Python system, and the cost of one fuzzy inference call (best of 7 timeit batches).
+Python system (counted in one more, untimed run), and the cost of one fuzzy inference call (best of 7 timeit batches).
 
     python scripts/bench.py [--repeat 3] [--duration 180] [--controller proposed] [--out FILE]
 """
@@ -12,6 +12,7 @@ import pathlib
 import timeit
 
 from auvms_drake.fuzzy import infer_scalar
+from auvms_drake.profiling import CallCounter
 from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
@@ -24,8 +25,16 @@ def closed_loop(duration, controller, implementation):
     reference = reference_workload_s()
     wall = advance(sim, duration)
     integrator = sim.simulator.get_integrator()
-    calls = {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems}
-    return {"wall_time_s": wall, "reference_loop_s": reference, "steps": integrator.get_num_steps_taken(), "python_system_calls": calls}
+    return {"wall_time_s": wall, "reference_loop_s": reference, "steps": integrator.get_num_steps_taken()}
+
+
+def count_calls(duration, controller, implementation):
+    """Callbacks per Python system over `duration`, counted in a separate untimed run."""
+    scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}", f"controller.implementation={implementation}"])
+    sim = build_simulation(scenario, controller=controller)
+    with CallCounter(sim.handles.python_systems) as counter:
+        advance(sim, duration)
+    return counter.counts
 
 
 def controller_arithmetic_us():
@@ -78,7 +87,7 @@ def main():
             "reference_loop_s_all": [r["reference_loop_s"] for r in runs[implementation]],
             "realtime_factor": args.duration / best["wall_time_s"],
             "steps": best["steps"],
-            "python_system_calls": best["python_system_calls"],
+            "python_system_calls": count_calls(args.duration, args.controller, implementation),
         }
     result = {
         "benchmark": f"paper scenario, {args.controller} controller, every effect on",

@@ -2,7 +2,7 @@
 
 Prints and saves JSON (default scripts/results/bench_plant.json): wall time of
 Simulator.AdvanceTo (best of --repeat; the process's CPU time beside it), real-time factor,
-integrator steps and derivative evaluations, and calls per Python system. No Meshcat, no output files: simulation only.
+integrator steps and derivative evaluations, and calls per Python system (counted in one more, untimed run). No Meshcat, no output files: simulation only.
 Each repeat also times a fixed pure-Python loop just before it runs
 (`reference_loop_s`): the machine's speed drifts, and this tells a slow phase of the
 machine from a slow build.
@@ -17,6 +17,7 @@ import argparse
 import pathlib
 import time
 
+from auvms_drake.profiling import CallCounter
 from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import WATER_IMPLEMENTATIONS, apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
@@ -26,8 +27,6 @@ def measure(duration, implementation=None):
     overrides = [f"duration={duration}"] + ([f"water.implementation={implementation}"] if implementation else [])
     scenario = apply_overrides(load_scenario("paper"), overrides)
     sim = build_simulation(scenario)
-    for system in sim.handles.python_systems:
-        system.calls = 0
     reference = reference_workload_s()
     cpu = time.process_time()
     wall = advance(sim, duration)
@@ -39,8 +38,16 @@ def measure(duration, implementation=None):
         "reference_loop_s": reference,
         "steps": integrator.get_num_steps_taken(),
         "derivative_evaluations": integrator.get_num_derivative_evaluations(),
-        "python_system_calls": {s.get_name(): getattr(s, "calls", None) for s in sim.handles.python_systems},
     }
+
+
+def count_calls(duration, implementation=None):
+    """Callbacks per Python system over `duration`, counted in a separate untimed run."""
+    overrides = [f"duration={duration}"] + ([f"water.implementation={implementation}"] if implementation else [])
+    sim = build_simulation(apply_overrides(load_scenario("paper"), overrides))
+    with CallCounter(sim.handles.python_systems) as counter:
+        advance(sim, duration)
+    return counter.counts
 
 
 def main():
@@ -68,7 +75,7 @@ def main():
         "steps": best["steps"],
         "derivative_evaluations": best["derivative_evaluations"],
         "us_per_derivative_evaluation": 1e6 * best["wall_time_s"] / best["derivative_evaluations"],
-        "python_system_calls": best["python_system_calls"],
+        "python_system_calls": count_calls(args.duration, args.implementation),
         "machine": machine_info(),
     }
     save_and_print(result, out)

@@ -35,6 +35,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import BasicVector, DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
+from auvms_drake.profiling import CallCounter
 from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.water import HydroBody, add_water, shapes
 
@@ -170,15 +171,19 @@ def plant_alone_us(repeat, number=2000):
     return 1e6 * min(timeit.repeat(once, number=number, repeat=repeat, timer=time.process_time)) / number
 
 
-def open_loop(fused, duration):
+def open_loop(fused, duration, count_calls=False):
+    """Times the open-loop run; with count_calls, runs it untimed under a CallCounter instead
+    and returns the callbacks per Python water system."""
     diagram, plant, water = build(fused)
     simulator = Simulator(diagram)
     ApplySimulatorConfig(SimulatorConfig(integration_scheme="runge_kutta3", accuracy=1e-4, max_step_size=0.01), simulator)
     context = simulator.get_mutable_context()
     plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), initial_state(plant))
     simulator.Initialize()
-    for s in water.python_systems:
-        s.calls = 0
+    if count_calls:
+        with CallCounter(water.python_systems) as counter:
+            simulator.AdvanceTo(duration)
+        return counter.counts
     reference = reference_workload_s()
     start, cpu = time.perf_counter(), time.process_time()
     simulator.AdvanceTo(duration)
@@ -195,7 +200,6 @@ def open_loop(fused, duration):
         "steps": integrator.get_num_steps_taken(),
         "derivative_evaluations": integrator.get_num_derivative_evaluations(),
         "us_per_derivative_evaluation": 1e6 * wall / integrator.get_num_derivative_evaluations(),
-        "python_system_calls": {s.get_name(): s.calls for s in water.python_systems},
         "final_state_finite": bool(np.isfinite(x).all()),
         "final_position_W": x[4:7].tolist(),
     }
@@ -221,6 +225,8 @@ def main():
     runs = {name: min((open_loop(fused, args.duration) for _ in range(max(1, args.repeat // 2))),
                       key=lambda r: r["wall_time_s"])
             for name, fused in (("separate", False), ("fused", True))}
+    for name, fused in (("separate", False), ("fused", True)):
+        runs[name]["python_system_calls"] = open_loop(fused, args.duration, count_calls=True)
     result = {
         "benchmark": "water systems, BlueROV2-sized vehicle + 4-link arm (5 hydrodynamic bodies), 0.2 m/s current",
         "per_call_us": calls,

@@ -16,6 +16,7 @@ import pytest
 from auvms_drake.planar_water import planar_hydro_bodies
 from auvms_drake.runner import simulate_run
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
+from auvms_drake.profiling import CallCounter
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario, validate
 from auvms_drake.simulate import advance, build_simulation, timeseries
 
@@ -74,7 +75,12 @@ def test_the_general_path_runs_the_general_systems():
     names = {s.get_name() for s in sim.diagram.GetSystems()}
     assert "hydrodynamics" not in names
     assert {"water_drag", "water_added_mass"} <= names
-    assert all(s.calls > 0 for s in sim.handles.python_systems)
+    # Each Python water system is really called (counted from outside, over a short run).
+    scenario = apply_overrides(load_scenario("paper"), COMMANDS + ["duration=0.5", "water.implementation=general"])
+    sim = build_simulation(scenario)
+    with CallCounter(sim.handles.python_systems) as counter:
+        advance(sim, 0.5)
+    assert all(calls > 0 for calls in counter.counts.values()), counter.counts
     sim, _ = series("paper", "fused", 20.0)
     assert "water_fused" in {s.get_name() for s in sim.diagram.GetSystems()}
 

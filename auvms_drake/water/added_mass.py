@@ -84,7 +84,6 @@ class AddedMass(LeafSystem):
         self._spatial_by_plant = plant.num_collision_geometries() == 0
         self._plant_spatial_port = plant.get_applied_spatial_force_input_port()
         self._plant_acceleration = plant.get_generalized_acceleration_output_port()  # v' from its forward dynamics
-        self.calls = 0
         nx = self._nq + self._nv
         self._state = self.DeclareVectorInputPort("state", nx)
         self._tau_other = self.DeclareVectorInputPort("applied_generalized_force", self._nv)
@@ -178,5 +177,4 @@ class AddedMass(LeafSystem):
         return law.solve(J, nu_r, bias, M, rhs)
 
     def _calc(self, context, output):
-        self.calls += 1
         output.SetFromVector(self.solve(context)[0])

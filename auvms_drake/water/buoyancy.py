@@ -83,7 +83,6 @@ class Buoyancy(LeafSystem):
         self.displaced_mass = self._water.displaced_mass
         self._nq = plant.num_positions()
         nv = plant.num_velocities()
-        self.calls = 0
         self._state = self.DeclareVectorInputPort("state", self._nq + nv)
         self._acceleration = self.DeclareVectorInputPort("current_acceleration_W", 3)
         self.DeclareVectorOutputPort(
@@ -91,6 +90,5 @@ class Buoyancy(LeafSystem):
         )
 
     def _calc(self, context, output):
-        self.calls += 1
         a_c = self._acceleration.Eval(context) if self._acceleration.HasValue(context) else None
         output.SetFromVector(self._water.generalized_force(self._state.Eval(context)[: self._nq], a_c))

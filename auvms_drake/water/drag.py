@@ -53,7 +53,6 @@ class Drag(LeafSystem):
             self._law = StackedDrag([b for b, _ in resolved]) if resolved else None
         self._nq = plant.num_positions()
         self._nv = plant.num_velocities()
-        self.calls = 0
         self._state = self.DeclareVectorInputPort("state", self._nq + self._nv)
         self._current = self.DeclareVectorInputPort("current_W", 3)
         self.DeclareVectorOutputPort(
@@ -61,7 +60,6 @@ class Drag(LeafSystem):
         )
 
     def _calc(self, context, output):
-        self.calls += 1
         if self._kin is None:
             output.SetZero()
             return

@@ -42,7 +42,6 @@ class WaterFused(AddedMass):
         self._displaced = DisplacedWater(plant, bodies, rho)
 
     def _calc(self, context, output):
-        self.calls += 1
         kin, law = self._kin, self._law
         x = self._state.Eval(context)
         nq = self._nq
