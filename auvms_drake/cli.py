@@ -26,7 +26,7 @@ import argparse
 import pathlib
 import sys
 
-from auvms_drake.controller_names import CONTROLLERS as LAWS, WITH_OPEN_LOOP
+from auvms_drake.control.controller_names import CONTROLLERS as LAWS, WITH_OPEN_LOOP
 from auvms_drake.scenario_io import (
     ScenarioError,
     apply_overrides,
@@ -60,9 +60,9 @@ def _resolved_scenario(args, planar_only: str = ""):
 
 
 def cmd_run(args) -> int:
-    from auvms_drake.outputs import atomic_directory, check_replaceable
+    from auvms_drake.report.outputs import atomic_directory, check_replaceable
     from auvms_drake.runner import simulate_run, write_run
-    from auvms_drake.visualization import LiveView, record_replay, start_meshcat
+    from auvms_drake.report.visualization import LiveView, record_replay, start_meshcat
 
     scenario = _resolved_scenario(args)
     if scenario_kind(scenario) == "vehicle3d":
@@ -110,7 +110,7 @@ def _check_vehicle_controller(args, scenario):
 
 def _run_vehicle(args, scenario) -> int:
     """`auvms run` of a 3-D vehicle scenario: open loop, the outputs of run_3d.py."""
-    from auvms_drake.outputs import atomic_directory, check_replaceable
+    from auvms_drake.report.outputs import atomic_directory, check_replaceable
     from auvms_drake.run_3d import simulate_vehicle_run, write_vehicle_run
 
     _check_vehicle_controller(args, scenario)
@@ -146,7 +146,7 @@ def _keep_serving():
 
 
 def cmd_table2(args) -> int:
-    from auvms_drake.outputs import check_replaceable
+    from auvms_drake.report.outputs import check_replaceable
     from auvms_drake.runner import table2
 
     scenario = _resolved_scenario(args, planar_only="table2")
@@ -154,7 +154,7 @@ def cmd_table2(args) -> int:
     results = table2(scenario, args.out)
     for name, axes in results.items():
         print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
-    from auvms_drake.ranking import ANALYSIS, DEFAULT_REL_TOL, comparison_lines
+    from auvms_drake.studies.ranking import ANALYSIS, DEFAULT_REL_TOL, comparison_lines
     from auvms_drake.runner import PAPER_TABLE2
 
     print(f"ranking, best first ('=' within {100 * DEFAULT_REL_TOL:g} %):")
@@ -178,8 +178,8 @@ def cmd_scenario(args) -> int:
 
 
 def cmd_diagram(args) -> int:
-    from auvms_drake.diagram_graph import GRAPHVIZ_HINT, render_graphs
-    from auvms_drake.outputs import output_files
+    from auvms_drake.report.diagram_graph import GRAPHVIZ_HINT, render_graphs
+    from auvms_drake.report.outputs import output_files
     from auvms_drake.simulate import build_simulation
 
     scenario = _resolved_scenario(args)
@@ -210,8 +210,8 @@ def _controllers(text, default) -> list[str]:
 
 
 def _run_batch(args, scenario, specs, kind):
-    from auvms_drake.batch import MANIFEST, RESULTS, SCENARIO, execute, read_results
-    from auvms_drake.outputs import check_batch_folder
+    from auvms_drake.studies.batch import MANIFEST, RESULTS, SCENARIO, execute, read_results
+    from auvms_drake.report.outputs import check_batch_folder
     from auvms_drake.scenario_io import read_text_file, scenario_from_yaml
 
     if args.summarize:  # no runs: rebuild the summary from what OUT holds
@@ -239,7 +239,7 @@ def _run_batch(args, scenario, specs, kind):
 
 
 def cmd_sweep(args) -> int:
-    from auvms_drake.sweep import PRESETS, parse_param, preset_controllers, sweep_specs, write_summary
+    from auvms_drake.studies.sweep import PRESETS, parse_param, preset_controllers, sweep_specs, write_summary
 
     scenario = _resolved_scenario(args, planar_only="sweep")
     params = (PRESETS[args.preset] if args.preset else []) + list(args.param or [])
@@ -252,7 +252,7 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_montecarlo(args) -> int:
-    from auvms_drake.montecarlo import montecarlo_specs, recorded_batch, write_summary
+    from auvms_drake.studies.montecarlo import montecarlo_specs, recorded_batch, write_summary
 
     scenario = _resolved_scenario(args, planar_only="montecarlo")
     runs, default_controllers = args.runs, LAWS
@@ -393,8 +393,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    from auvms_drake.batch import BatchError
-    from auvms_drake.outputs import OutputError
+    from auvms_drake.studies.batch import BatchError
+    from auvms_drake.report.outputs import OutputError
     from auvms_drake.simulate import SimulationDiverged
 
     args = _parser().parse_args(argv)

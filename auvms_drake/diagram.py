@@ -29,17 +29,17 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, ZeroOrderHold
 
-from auvms_drake.current import OceanCurrent
-from auvms_drake.disturbance import ExternalDisturbance, is_constant_world
-from auvms_drake.hydrodynamics import Hydrodynamics
-from auvms_drake.joint_friction import JointFriction
-from auvms_drake.joint_motors import JointMotors
-from auvms_drake.kinematics import RigidBodyParams
-from auvms_drake.planar_water import add_planar_water
-from auvms_drake.plant import add_auvms_plant, rigid_body_params
+from auvms_drake.planar.current import OceanCurrent
+from auvms_drake.planar.disturbance import ExternalDisturbance, is_constant_world
+from auvms_drake.planar.hydrodynamics import Hydrodynamics
+from auvms_drake.planar.joint_friction import JointFriction
+from auvms_drake.planar.joint_motors import JointMotors
+from auvms_drake.planar.kinematics import RigidBodyParams
+from auvms_drake.planar.general_water import add_planar_water
+from auvms_drake.planar.plant import add_auvms_plant, rigid_body_params
 from auvms_drake.scenario import Scenario
-from auvms_drake.sensors import Sensors
-from auvms_drake.thrusters import ThrustAllocator, Thrusters
+from auvms_drake.planar.sensors import Sensors
+from auvms_drake.planar.thrusters import ThrustAllocator, Thrusters
 
 
 @dataclasses.dataclass
@@ -113,7 +113,7 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
     water_systems = []
     water_on = scenario.drag.enabled or scenario.added_mass.enabled
     if water_on and scenario.water.implementation != "planar_fast":
-        # The general water systems (planar_water.py); add_water connects the plant's input.
+        # The general water systems (planar/general_water.py); add_water connects the plant's input.
         hydrodynamics = add_planar_water(builder, plant, scenario, params, current.GetOutputPort("velocity_W"), applied)
         water_systems = hydrodynamics.python_systems
         applied = None

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import pathlib
 
-from auvms_drake.outputs import write_json, write_named_timeseries
+from auvms_drake.report.outputs import write_json, write_named_timeseries
 from auvms_drake.scenario_io import dump_scenario
 from auvms_drake.simulate import advance
 from auvms_drake.vehicle.simulation import (
@@ -45,15 +45,15 @@ def simulate_vehicle_run(scenario, realtime_rate: float = 0.0):
 def write_vehicle_run(directory, scenario, sim, series, metrics, record: bool = True):
     """Writes every output of the module docstring into `directory` (an existing empty
     folder; outputs.atomic_directory gives one that becomes --out only when all is written)."""
-    from auvms_drake.diagram_graph import render_graphs
-    from auvms_drake.figures_3d import vehicle_run_figures
+    from auvms_drake.report.diagram_graph import render_graphs
+    from auvms_drake.report.figures_3d import vehicle_run_figures
 
     directory = pathlib.Path(directory)
     write_named_timeseries(directory, series, series_columns(series))
     write_json(directory / "metrics.json", {**metrics, "units": {k: METRIC_UNITS.get(k, "unstated") for k in metrics}})
     (directory / "scenario.yaml").write_text(dump_scenario(scenario))
     if record:
-        from auvms_drake.visualization_3d import recording_html_3d
+        from auvms_drake.report.visualization_3d import recording_html_3d
 
         (directory / "recording.html").write_text(recording_html_3d(scenario, "none", series))
     render_graphs(sim.diagram, directory)

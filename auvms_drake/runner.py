@@ -6,9 +6,9 @@ import csv
 import math
 import pathlib
 
-from auvms_drake.controller_names import TABLE_ORDER
-from auvms_drake.disturbance_reconstruction import model_for, reconstruct
-from auvms_drake.outputs import atomic_directory, write_json, write_timeseries
+from auvms_drake.control.controller_names import TABLE_ORDER
+from auvms_drake.report.disturbance_reconstruction import model_for, reconstruct
+from auvms_drake.report.outputs import atomic_directory, write_json, write_timeseries
 from auvms_drake.scenario import Scenario
 from auvms_drake.scenario_io import dump_scenario
 from auvms_drake.simulate import advance, build_simulation, metric_units, open_loop_metrics, timeseries, tracking_metrics
@@ -46,9 +46,9 @@ def write_run(directory, scenario, controller, sim, series, metrics, record=Fals
     record: write recording.html, replayed from the logged series (the replay also goes
     to the live view's browser when there is one).
     """
-    from auvms_drake.diagram_graph import render_graphs
-    from auvms_drake.figures import run_figures
-    from auvms_drake.visualization import recording_html
+    from auvms_drake.report.diagram_graph import render_graphs
+    from auvms_drake.report.figures import run_figures
+    from auvms_drake.report.visualization import recording_html
 
     directory = pathlib.Path(directory)
     if controller != "none" and math.isclose(scenario.log_period, scenario.control_period):
@@ -77,8 +77,8 @@ def _with_reconstruction(scenario: Scenario, runs: dict) -> dict:
 def table2(scenario: Scenario, out, controllers=TABLE_ORDER) -> dict:
     """Runs each controller on the scenario; writes table2.{md,csv,json} and overlays.
     table2.md and table2.json also state the ranking per axis and metric (ranking.py)."""
-    from auvms_drake.figures import overlay_figures
-    from auvms_drake.ranking import DEFAULT_REL_TOL, rankings, table2_ranking_lines
+    from auvms_drake.report.figures import overlay_figures
+    from auvms_drake.studies.ranking import DEFAULT_REL_TOL, rankings, table2_ranking_lines
 
     results, after, runs = {}, {}, {}
     for name in controllers:

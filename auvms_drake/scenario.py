@@ -16,7 +16,7 @@ import typing
 
 from pydrake.systems.analysis import SimulatorConfig
 
-from auvms_drake.trajectory import TrajectoryConfig
+from auvms_drake.control.trajectory import TrajectoryConfig
 
 
 def _f(*values):
@@ -95,7 +95,7 @@ class WaterConfig:
     - "planar_fast": the hand-expanded block of hydrodynamics.py (scalar float math for
       this plant's five coordinates): the fastest, the default.
     - "general": the general water systems of auvms_drake.water (Drag, AddedMass), given
-      drag and added_mass above as HydroBody parameters (planar_water.py).
+      drag and added_mass above as HydroBody parameters (planar/general_water.py).
     - "fused": the same general laws in one system (water.WaterFused).
     """
 
@@ -310,7 +310,7 @@ class ControllerConfig:
     Gamma: typing.List[float] = _f(2.0, 2.0)
     # The controller's model holds `uncertainty` x the true dynamic parameters (0.8:
     # 20 % parametric uncertainty); `uncertainty_factors` overrides single parameters
-    # (names in auvms_drake.task_space.UNCERTAIN_PARAMETERS).
+    # (names in auvms_drake.control.task_space.UNCERTAIN_PARAMETERS).
     uncertainty: float = 0.8
     uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
     fuzzy: FuzzyPIDConfig = dc.field(default_factory=FuzzyPIDConfig)

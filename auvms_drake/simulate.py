@@ -16,10 +16,10 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
-from auvms_drake import kinematics
-from auvms_drake.controllers import holds_its_outputs, make_controller
+from auvms_drake.planar import kinematics
+from auvms_drake.control.controllers import holds_its_outputs, make_controller
 from auvms_drake.diagram import add_auvms, add_loggers, add_open_loop_commands
-from auvms_drake.plant import initial_configuration
+from auvms_drake.planar.plant import initial_configuration
 from auvms_drake.scenario import Scenario
 
 # A state beyond these is not a slow underwater vehicle any more: stop and say when.

@@ -50,10 +50,10 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.figures import save_figure
+from auvms_drake.report.figures import save_figure
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation, timeseries, tracking_metrics
-from auvms_drake.task_space import task_terms
+from auvms_drake.control.task_space import task_terms
 
 LAWS = ("l-pid", "nl-pid", "proposed")
 
@@ -278,7 +278,7 @@ def figure(args):
 
 
 def ranks(args):
-    from auvms_drake.ranking import METRIC_NAMES, rank, same_order
+    from auvms_drake.studies.ranking import METRIC_NAMES, rank, same_order
 
     sweep = pathlib.Path(args.sweep)
     rows = [r for r in csv.DictReader(open(sweep / "sweep.csv")) if r["status"] == "ok"]
@@ -292,7 +292,7 @@ def ranks(args):
     rule = "|---|" + "---|" * (len(pairs) + 1)
     lines = [f"# Where Table 2's order appears ({sweep.name}, seeds {', '.join(map(str, seeds))})", "",
              f"Each cell: in how many of the {len(seeds)} seeds the order holds on that axis and metric "
-             "(rank() of auvms_drake/ranking.py: a difference within 1 % is a tie, and a tie does not hold).", "",
+             "(rank() of auvms_drake/studies/ranking.py: a difference within 1 % is a tie, and a tie does not hold).", "",
              f"`python scripts/gamma_study.py ranks {sweep} --lpid-gammas {args.lpid_gammas}`", ""]
 
     def count(test):
@@ -344,7 +344,7 @@ def ranks(args):
 
 
 def mc(args):
-    from auvms_drake.ranking import rank
+    from auvms_drake.studies.ranking import rank
 
     def load(folder):
         rows = csv.DictReader(open(pathlib.Path(folder) / "montecarlo.csv"))
@@ -356,7 +356,7 @@ def mc(args):
     columns = ["x ME", "x RMS", "x L2", "y ME", "y RMS", "y L2"]
     lines = [f"# Same draws: the L-PID from {args.low}, the model-based laws from {args.high} ({len(draws)} draws)", "",
              f"`python scripts/gamma_study.py mc {args.low} {args.high}`; mm; counts: draws in which the first is "
-             "better by more than 1 % (rank() of auvms_drake/ranking.py).", "",
+             "better by more than 1 % (rank() of auvms_drake/studies/ranking.py).", "",
              "| metric | L-PID median | proposed median | NL-PID median | proposed better than L-PID | NL-PID better than L-PID "
              "| proposed better than NL-PID | the paper's order |", "|---|---|---|---|---|---|---|---|"]
     for c in columns:

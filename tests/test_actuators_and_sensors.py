@@ -8,10 +8,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from auvms_drake.allocation import allocate, allocation_matrix
-from auvms_drake.joint_friction import JointFriction
+from auvms_drake.planar.allocation import allocate, allocation_matrix
+from auvms_drake.planar.joint_friction import JointFriction
 from auvms_drake.scenario import JointFrictionConfig, SensorConfig, ThrusterConfig
-from auvms_drake.sensors import Sensors
+from auvms_drake.planar.sensors import Sensors
 from conftest import make_scenario, run
 
 
@@ -39,7 +39,7 @@ def test_thrust_enters_as_the_body_wrench_rotated_by_the_heading(rng):
     """Generalized force of the thrusts: [R(psi) (B f)_xy, (B f)_N, 0, 0] for any state."""
     from pydrake.systems.primitives import FirstOrderLowPassFilter
 
-    from auvms_drake.thrusters import Thrusters
+    from auvms_drake.planar.thrusters import Thrusters
 
     cfg = ThrusterConfig()
     B = allocation_matrix(cfg.units)

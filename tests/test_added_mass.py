@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from auvms_drake import kinematics
+from auvms_drake.planar import kinematics
 from auvms_drake.simulate import build_simulation
 from conftest import make_scenario, plant_acceleration, run
 

@@ -80,7 +80,7 @@ def test_a_summarize_of_a_batch_whose_scenario_is_not_text(tmp_path, capsys):
 
 
 def test_results_lines_that_are_not_text_are_skipped_not_a_traceback(tmp_path):
-    from auvms_drake.batch import read_results
+    from auvms_drake.studies.batch import read_results
 
     path = tmp_path / "results.jsonl"
     good = b'{"run_id": "a", "status": "ok", "note": "\xe2\x80\x96e\xe2\x80\x96"}\n'

@@ -10,13 +10,13 @@ import time
 import numpy as np
 import pytest
 
-from auvms_drake.batch import RESULTS, BatchError, ResultsWriter, execute, read_results
-from auvms_drake.montecarlo import apply_draw, draw, montecarlo_specs
-from auvms_drake.montecarlo import write_summary as montecarlo_summary
+from auvms_drake.studies.batch import RESULTS, BatchError, ResultsWriter, execute, read_results
+from auvms_drake.studies.montecarlo import apply_draw, draw, montecarlo_specs
+from auvms_drake.studies.montecarlo import write_summary as montecarlo_summary
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario
-from auvms_drake.sweep import parse_param, sweep_specs
-from auvms_drake.sweep import write_summary as sweep_summary
-from auvms_drake.task_space import UNCERTAIN_PARAMETERS
+from auvms_drake.studies.sweep import parse_param, sweep_specs
+from auvms_drake.studies.sweep import write_summary as sweep_summary
+from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
 
 # joint_friction.viscous = 1000 N m s/rad makes link 2's time constant ~50 us: the fixed
 # 10 ms RK3 step is unstable and the run diverges within two steps, deliberately.
@@ -219,7 +219,7 @@ def test_a_dead_worker_costs_only_its_run(tmp_path):
 
 
 def test_moving_rms_of_the_sweep_figures():
-    from auvms_drake.statistics import moving_rms
+    from auvms_drake.studies.statistics import moving_rms
 
     t = np.arange(0.0, 20.0, 0.01)
     assert np.allclose(moving_rms(t, np.full_like(t, 3.0), 2.0), 3.0)

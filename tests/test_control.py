@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from auvms_drake.control_law import TaskSpaceControlLaw
-from auvms_drake.disturbance_estimator import DisturbanceEstimator
-from auvms_drake.fuzzy import infer_scalar
-from auvms_drake.fuzzy_pid import FuzzyPID
-from auvms_drake.kinematics import RigidBodyParams, forward_kinematics, jacobian, jacobian_dot_times_v
-from auvms_drake.redundancy import RedundancyResolution
+from auvms_drake.control.control_law import TaskSpaceControlLaw
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
+from auvms_drake.control.fuzzy import infer_scalar
+from auvms_drake.control.fuzzy_pid import FuzzyPID
+from auvms_drake.planar.kinematics import RigidBodyParams, forward_kinematics, jacobian, jacobian_dot_times_v
+from auvms_drake.control.redundancy import RedundancyResolution
 from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig
 from auvms_drake.simulate import build_simulation, tracking_metrics
-from auvms_drake.task_space import NominalModel, task_terms
+from auvms_drake.control.task_space import NominalModel, task_terms
 from conftest import make_scenario, plant_acceleration
 
 PAPER_PLANT = [

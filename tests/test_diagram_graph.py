@@ -4,8 +4,8 @@ import re
 
 import pytest
 
-from auvms_drake import diagram_graph
-from auvms_drake.diagram_graph import overview_dot, overview_graph, render_graphs
+from auvms_drake.report import diagram_graph
+from auvms_drake.report.diagram_graph import overview_dot, overview_graph, render_graphs
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import build_simulation
 

@@ -9,7 +9,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from auvms_drake.current import OceanCurrent
+from auvms_drake.planar.current import OceanCurrent
 from auvms_drake.scenario import GaussMarkovCurrent
 from conftest import make_scenario, run
 

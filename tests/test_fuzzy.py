@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from auvms_drake.fuzzy import PEAKS, RULES, infer, infer_scalar, memberships, small_signal_gain
+from auvms_drake.control.fuzzy import PEAKS, RULES, infer, infer_scalar, memberships, small_signal_gain
 
 
 def _brute_force(e, de, n=200_001):

@@ -11,7 +11,7 @@ min for AND, clipping, max aggregation, centre of area over [-1, 1]).
 import numpy as np
 import pytest
 
-from auvms_drake.fuzzy import RULES, infer, infer_scalar
+from auvms_drake.control.fuzzy import RULES, infer, infer_scalar
 
 NAMES = ["NL", "NM", "NS", "Z", "PS", "PM", "PL"]
 

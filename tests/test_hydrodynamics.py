@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from auvms_drake.added_mass import added_mass_force
-from auvms_drake.drag import drag_generalized_force
-from auvms_drake.hydrodynamics import HullAddedMassFastPath
-from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.planar.added_mass import added_mass_force
+from auvms_drake.planar.drag import drag_generalized_force
+from auvms_drake.planar.hydrodynamics import HullAddedMassFastPath
+from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import HydrodynamicDragConfig
 
 

@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from pydrake.systems.framework import DiagramBuilder
 
-from auvms_drake.added_mass import added_mass_force
-from auvms_drake.drag import drag_generalized_force
-from auvms_drake.hydrodynamics import Hydrodynamics
-from auvms_drake.kinematics import RigidBodyParams
-from auvms_drake.plant import add_auvms_plant
+from auvms_drake.planar.added_mass import added_mass_force
+from auvms_drake.planar.drag import drag_generalized_force
+from auvms_drake.planar.hydrodynamics import Hydrodynamics
+from auvms_drake.planar.kinematics import RigidBodyParams
+from auvms_drake.planar.plant import add_auvms_plant
 from auvms_drake.scenario import AddedMassConfig, Scenario
 
 SCENARIO = Scenario()  # the paper scenario's coefficients

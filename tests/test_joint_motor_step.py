@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from auvms_drake.joint_motors import JointMotors
+from auvms_drake.planar.joint_motors import JointMotors
 from auvms_drake.scenario import JointMotorConfig, Scenario
 
 PERIOD = Scenario().control_period  # 10 ms, the latch of the motor drivers

@@ -3,8 +3,8 @@
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
-from auvms_drake import kinematics
-from auvms_drake.plant import add_auvms_plant, initial_configuration, rigid_body_params
+from auvms_drake.planar import kinematics
+from auvms_drake.planar.plant import add_auvms_plant, initial_configuration, rigid_body_params
 from auvms_drake.scenario import InitialCondition
 
 

@@ -3,9 +3,9 @@ byte for byte and appends the new draws, which are the draws a fresh batch would
 
 import json
 
-from auvms_drake.batch import RESULTS, read_results
+from auvms_drake.studies.batch import RESULTS, read_results
 from auvms_drake.cli import main
-from auvms_drake.montecarlo import montecarlo_specs
+from auvms_drake.studies.montecarlo import montecarlo_specs
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 
 BASE = ["montecarlo", "--duration", "0.5", "--workers", "1", "--quiet"]

@@ -9,8 +9,8 @@ import textwrap
 
 import numpy as np
 
-from auvms_drake.batch import execute, load_series, run_one
-from auvms_drake.montecarlo import draw, montecarlo_specs
+from auvms_drake.studies.batch import execute, load_series, run_one
+from auvms_drake.studies.montecarlo import draw, montecarlo_specs
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 
 # Every random source on: sensor noise, a Gauss-Markov current, the estimator's random
@@ -53,7 +53,7 @@ def test_one_and_two_local_workers_give_identical_records_and_series(tmp_path):
 _CHILD = textwrap.dedent(
     """
     import json, sys
-    from auvms_drake.montecarlo import draw, montecarlo_specs
+    from auvms_drake.studies.montecarlo import draw, montecarlo_specs
     from auvms_drake.scenario_io import apply_overrides, load_scenario
     s = apply_overrides(load_scenario("gauss_markov"), json.loads(sys.argv[1]))
     json.dump({"draws": [draw(s, i) for i in range(40)],

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from auvms_drake.cli import main
-from auvms_drake.disturbance_reconstruction import model_for, reconstruct, task_velocity
-from auvms_drake.figures import DPI, moving_mean, path_deviation, rate_rms
-from auvms_drake.kinematics import RigidBodyParams, jacobian
-from auvms_drake.outputs import COLUMNS
+from auvms_drake.report.disturbance_reconstruction import model_for, reconstruct, task_velocity
+from auvms_drake.report.figures import DPI, moving_mean, path_deviation, rate_rms
+from auvms_drake.planar.kinematics import RigidBodyParams, jacobian
+from auvms_drake.report.outputs import COLUMNS
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import METRIC_UNITS, advance, build_simulation, timeseries
 from conftest import make_scenario

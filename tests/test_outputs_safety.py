@@ -11,7 +11,7 @@ import os
 import pytest
 
 from auvms_drake.cli import main
-from auvms_drake.outputs import MARKER, OutputError, atomic_directory, read_marker
+from auvms_drake.report.outputs import MARKER, OutputError, atomic_directory, read_marker
 
 RUN = ["run", "--controller", "none", "--duration", "0.2", "--no-recording"]
 # Not text, not the tool's: what a user might keep in a folder.

@@ -13,7 +13,7 @@ import functools
 import numpy as np
 import pytest
 
-from auvms_drake.planar_water import planar_hydro_bodies
+from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.runner import simulate_run
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
 from auvms_drake.profiling import CallCounter
@@ -98,7 +98,7 @@ def test_closed_loop_tracking_metrics_equal_the_fast_paths():
 
 def test_coefficients_map_to_the_stated_hydro_bodies():
     """The HydroBody entries, Fossen order [u, v, w, p, q, r], are Appendix A's."""
-    from auvms_drake.kinematics import RigidBodyParams
+    from auvms_drake.planar.kinematics import RigidBodyParams
 
     drag, added = HydrodynamicDragConfig(), AddedMassConfig(link1=[0.6, 0.9, 0.01])
     hull, link1, link2 = (b.validated() for b in planar_hydro_bodies(drag, added, RigidBodyParams()))

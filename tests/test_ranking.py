@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from auvms_drake.ranking import comparison_lines, rank, ranking_text, rankings, same_order
+from auvms_drake.studies.ranking import comparison_lines, rank, ranking_text, rankings, same_order
 
 
 def test_rank_orders_ascending():

@@ -5,7 +5,7 @@ import pytest
 
 from auvms_drake.cli import main
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario, scenario_from_yaml
-from auvms_drake.sweep import sweep_specs
+from auvms_drake.studies.sweep import sweep_specs
 
 # key, the number given, the list expected (written out here, not taken from the module).
 CASES = [

@@ -5,8 +5,8 @@ import io
 import numpy as np
 import pytest
 
-from auvms_drake.progress import Progress
-from auvms_drake.statistics import paired, summarize, t_cdf, t_quantile
+from auvms_drake.report.progress import Progress
+from auvms_drake.studies.statistics import paired, summarize, t_cdf, t_quantile
 
 
 @pytest.mark.parametrize(

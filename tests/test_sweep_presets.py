@@ -2,7 +2,7 @@
 
 from auvms_drake.cli import _parser
 from auvms_drake.scenario_io import load_scenario
-from auvms_drake.sweep import PRESETS, preset_controllers, sweep_specs
+from auvms_drake.studies.sweep import PRESETS, preset_controllers, sweep_specs
 
 
 def _gammas(specs):

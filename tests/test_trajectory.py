@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from auvms_drake.trajectory import Arc, Hold, Knot, SmoothStep, Trajectory, TrajectoryConfig, Waypoints, paper_formula
+from auvms_drake.control.trajectory import Arc, Hold, Knot, SmoothStep, Trajectory, TrajectoryConfig, Waypoints, paper_formula
 
 
 def _check_derivatives(traj, times, h=1e-5):

@@ -18,7 +18,7 @@ import msgpack
 import numpy as np
 import pytest
 
-from auvms_drake import visualization
+from auvms_drake.report import visualization
 from auvms_drake.cli import _keep_serving, main
 from auvms_drake.runner import simulate_run
 from auvms_drake.scenario_io import apply_overrides, load_scenario

@@ -104,7 +104,7 @@ def test_planar_hull_coupled_drag_on_the_planar_plant(rng):
     hull's Appendix A law as HydroBody: equals X, Y, N written here, mapped to [x, y, psi]."""
     from pydrake.systems.framework import DiagramBuilder
 
-    from auvms_drake.plant import add_auvms_plant
+    from auvms_drake.planar.plant import add_auvms_plant
     from auvms_drake.water import Drag
 
     cfg = HydrodynamicDragConfig()

@@ -1,4 +1,4 @@
-# A user-defined end-effector trajectory built from segments (auvms_drake/trajectory.py),
+# A user-defined end-effector trajectory built from segments (auvms_drake/control/trajectory.py),
 # in the paper's uncertain condition. Each segment starts where the previous one ended.
 name: custom_trajectory
 duration: 60.0

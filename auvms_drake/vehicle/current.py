@@ -78,7 +78,7 @@ class GaussMarkovVelocity(LeafSystem):
 
 def add_gauss_markov_current(builder, mean_W, stddev, max_deviation, time_constant, sample_period):
     """Adds a seeded RandomSource feeding a GaussMarkovVelocity to `builder`; returns the
-    velocity_W output port. The planar current (auvms_drake/current.py) uses it too."""
+    velocity_W output port. The planar current (auvms_drake/planar/current.py) uses it too."""
     noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, len(mean_W), sample_period))
     noise.set_name("current_noise")
     gm = builder.AddSystem(GaussMarkovVelocity(mean_W, stddev, max_deviation, time_constant, sample_period))

@@ -20,7 +20,7 @@ vector is scaled by
 so every thruster is within its limit and the delivered wrench B (s f) = s w keeps the
 direction of the request (when w is in the range of B; otherwise of its projection B pinv(B) w).
 The scale s is reported (1 = no saturation). This generalizes the planar
-auvms_drake/allocation.py to n thrusters and asymmetric limits. It is not the largest
+auvms_drake/planar/allocation.py to n thrusters and asymmetric limits. It is not the largest
 feasible wrench in that direction: pinv ignores the null space of B, which a QP
 (min |B f - w|^2 + eps |f|^2 subject to -rev <= f <= fwd, or max s subject to B f = s w)
 could use to shift load onto stronger (forward) directions. The QP would give more authority

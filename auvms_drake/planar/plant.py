@@ -8,9 +8,9 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 
-from auvms_drake.kinematics import RigidBodyParams, forward_kinematics
+from auvms_drake.planar.kinematics import RigidBodyParams, forward_kinematics
 
-MODELS_DIR = pathlib.Path(__file__).resolve().parent.parent / "models"
+MODELS_DIR = pathlib.Path(__file__).resolve().parents[2] / "models"
 MODEL_URL = "package://auvms_drake/auvms_planar.urdf"
 JOINT_NAMES = ("x", "y", "psi", "th1", "th2")
 

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from auvms_drake.visualization import (
+from auvms_drake.report.visualization import (
     CURRENT_M_PER_MPS,
     CURRENT_RGBA,
     RECORDING_FPS,

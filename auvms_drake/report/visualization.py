@@ -201,8 +201,8 @@ class Scene:
         from pydrake.math import RigidTransform
         from pydrake.systems.framework import DiagramBuilder
 
-        from auvms_drake.kinematics import forward_kinematics
-        from auvms_drake.plant import add_auvms_plant, initial_configuration, rigid_body_params
+        from auvms_drake.planar.kinematics import forward_kinematics
+        from auvms_drake.planar.plant import add_auvms_plant, initial_configuration, rigid_body_params
 
         self.meshcat = meshcat
         builder = DiagramBuilder()
@@ -462,7 +462,7 @@ class LiveView:
     """
 
     def __init__(self, meshcat, scenario, controller: str):
-        from auvms_drake.trajectory import Trajectory
+        from auvms_drake.control.trajectory import Trajectory
 
         self.meshcat = meshcat
         self.trajectory = Trajectory(scenario.controller.trajectory) if controller != "none" else None
@@ -473,7 +473,7 @@ class LiveView:
         self.frames = 0  # frames drawn (for tests and curiosity)
 
     def __call__(self, handles):
-        from auvms_drake.kinematics import forward_kinematics
+        from auvms_drake.planar.kinematics import forward_kinematics
 
         plant, thrusters, current = handles.plant, handles.thrusters, handles.current
         thrust_port, current_port = thrusters.GetOutputPort("thrust"), current.GetOutputPort("velocity_W")

@@ -28,11 +28,11 @@ import pathlib
 import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
-from auvms_drake.controller_names import TABLE_ORDER
-from auvms_drake.batch import RunSpec, controllers_of, load_series, record_metric
-from auvms_drake.figures import save_figure
-from auvms_drake.statistics import moving_rms
-from auvms_drake.outputs import write_atomically
+from auvms_drake.control.controller_names import TABLE_ORDER
+from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, record_metric
+from auvms_drake.report.figures import save_figure
+from auvms_drake.studies.statistics import moving_rms
+from auvms_drake.report.outputs import write_atomically
 from auvms_drake.scenario import Scenario
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, broadcast_value, dump_scenario
 
@@ -207,7 +207,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     parameter). mm; every grid point its own colour; legends below the axes."""
     import matplotlib.pyplot as plt
 
-    from auvms_drake.figures import BOLD, WINDOW, distinct_colors, log_bottom, log_if_decades, plain_log_ticks
+    from auvms_drake.report.figures import BOLD, WINDOW, distinct_colors, log_bottom, log_if_decades, plain_log_ticks
 
     out = pathlib.Path(out)
     controllers = controllers_of(records)
@@ -263,7 +263,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
                 tag = ", ".join(f"{short(o)}={r['labels'][o]}" for o in others)
                 if (controller, tag) not in curves:
                     curves.append((controller, tag))
-    from auvms_drake.figures import COLORS
+    from auvms_drake.report.figures import COLORS
 
     if others:
         curve_colors = distinct_colors(len(curves))

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.trajectory import Trajectory
+from auvms_drake.control.trajectory import Trajectory
 
 
 class DesiredTrajectory(LeafSystem):

@@ -19,7 +19,7 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.figures import LIMIT, save_figure  # (selects matplotlib's Agg backend)
+from auvms_drake.report.figures import LIMIT, save_figure  # (selects matplotlib's Agg backend)
 
 import matplotlib.pyplot as plt  # noqa: E402
 

@@ -26,7 +26,7 @@ import types
 
 import numpy as np
 
-from auvms_drake.kinematics import ANGLE_JACOBIAN, RigidBodyParams
+from auvms_drake.planar.kinematics import ANGLE_JACOBIAN, RigidBodyParams
 from auvms_drake.scenario import HydrodynamicDragConfig
 
 # Which absolute angles a_j each generalized coordinate turns (from ANGLE_JACOBIAN).

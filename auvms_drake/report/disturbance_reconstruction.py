@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvms_drake.task_space import NominalModel, task_terms
+from auvms_drake.control.task_space import NominalModel, task_terms
 
 _ZERO3 = (0.0, 0.0, 0.0)
 
@@ -91,7 +91,7 @@ def reconstruct(t, q, v, tau_ct, model: NominalModel) -> np.ndarray:
 
 def model_for(scenario, params=None) -> NominalModel:
     """The controller's nominal model of a scenario (as controllers.make_controller builds it)."""
-    from auvms_drake.kinematics import RigidBodyParams
+    from auvms_drake.planar.kinematics import RigidBodyParams
 
     c = scenario.controller
     return NominalModel.from_plant(

@@ -34,8 +34,8 @@ import traceback
 
 import numpy as np
 
-from auvms_drake.outputs import check_batch_folder, open_batch_folder, write_atomically
-from auvms_drake.progress import Progress
+from auvms_drake.report.outputs import check_batch_folder, open_batch_folder, write_atomically
+from auvms_drake.report.progress import Progress
 
 RESULTS = "results.jsonl"
 MANIFEST = "batch.json"
@@ -117,7 +117,7 @@ def record_metric(record, group, metric, axis=None) -> float:
 def controllers_of(records) -> list[str]:
     """The controllers in a batch's records, in a fixed order (the CLI's), so tables and
     legends do not depend on which run finished first."""
-    from auvms_drake.controller_names import WITH_OPEN_LOOP
+    from auvms_drake.control.controller_names import WITH_OPEN_LOOP
 
     names = {r["controller"] for r in records}
     return [c for c in WITH_OPEN_LOOP if c in names]

@@ -16,7 +16,7 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from auvms_drake.task_space import body_wrench_and_joint_torques
+from auvms_drake.control.task_space import body_wrench_and_joint_torques
 
 
 def split_task_force(J, tau_ct, null, psi):

@@ -18,8 +18,8 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from auvms_drake.fuzzy import infer_scalar
-from auvms_drake.pid import clipped_integral_step
+from auvms_drake.control.fuzzy import infer_scalar
+from auvms_drake.control.pid import clipped_integral_step
 from auvms_drake.scenario import FuzzyPIDConfig
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.controller_names import CONTROLLERS as LAWS
+from auvms_drake.control.controller_names import CONTROLLERS as LAWS
 
 
 def task_force(law, Kc, Lam, d, mu, mu_dot, feedback, tau_dis, L, bias):

@@ -23,9 +23,9 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Demultiplexer, FirstOrderLowPassFilter, PassThrough
 
-from auvms_drake.allocation import allocate, allocation_matrix
+from auvms_drake.planar.allocation import allocate, allocation_matrix
 from auvms_drake.scenario import ThrusterConfig
-from auvms_drake.symbolic_block import symbolic_block
+from auvms_drake.control.symbolic_block import symbolic_block
 
 
 class ThrustAllocation(LeafSystem):

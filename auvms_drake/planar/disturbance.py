@@ -21,9 +21,9 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import DisturbanceConfig
-from auvms_drake.symbolic_block import symbolic_block
+from auvms_drake.control.symbolic_block import symbolic_block
 
 
 def disturbance_force(t, q, cfg: DisturbanceConfig, params: RigidBodyParams = RigidBodyParams()):

@@ -18,8 +18,8 @@ import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from auvms_drake.controller_names import WITH_OPEN_LOOP  # noqa: E402
-from auvms_drake.statistics import moving_rms  # noqa: E402
+from auvms_drake.control.controller_names import WITH_OPEN_LOOP  # noqa: E402
+from auvms_drake.studies.statistics import moving_rms  # noqa: E402
 
 COLORS = dict(zip(WITH_OPEN_LOOP, ("tab:blue", "tab:orange", "tab:green", "tab:gray")))  # proposed, nl-pid, l-pid, none
 DPI = 150
@@ -44,7 +44,7 @@ def body_velocities(series):
 def save_figure(fig, path) -> pathlib.Path:
     """PNG at DPI, written atomically (a reader never sees half a file); closes fig.
     Legends placed outside the axes are kept in the picture."""
-    from auvms_drake.outputs import write_atomically
+    from auvms_drake.report.outputs import write_atomically
 
     # A constrained layout already makes room for legends outside the axes; any other
     # figure is cropped to what it draws (one extra render).

@@ -23,14 +23,14 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.batch import RunSpec, controllers_of, load_series, read_manifest, record_metric
-from auvms_drake.controller_names import CONTROLLERS
-from auvms_drake.figures import save_figure
-from auvms_drake.outputs import write_atomically
+from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, read_manifest, record_metric
+from auvms_drake.control.controller_names import CONTROLLERS
+from auvms_drake.report.figures import save_figure
+from auvms_drake.report.outputs import write_atomically
 from auvms_drake.scenario import ConstantCurrent, MonteCarloConfig, Scenario
 from auvms_drake.scenario_io import ScenarioError, dump_scenario, validate
-from auvms_drake.statistics import moving_rms, paired, summarize
-from auvms_drake.task_space import UNCERTAIN_PARAMETERS
+from auvms_drake.studies.statistics import moving_rms, paired, summarize
+from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
 
 STREAM = 7
 # (label, metrics group, axis or None, metric): what the summary reports.
@@ -276,7 +276,7 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
 def figures(records, out) -> list[pathlib.Path]:
     import matplotlib.pyplot as plt
 
-    from auvms_drake.figures import COLORS, log_bottom
+    from auvms_drake.report.figures import COLORS, log_bottom
 
     out = pathlib.Path(out)
     controllers = controllers_of(records)

@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.primitives import MatrixGain
 
-from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
 from auvms_drake.scenario_io import ScenarioError
 from auvms_drake.water import HydroBody, add_water

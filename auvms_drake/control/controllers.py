@@ -25,17 +25,17 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Multiplexer
 
-from auvms_drake.control_law import TaskSpaceControlLaw
-from auvms_drake.controller_names import CONTROLLERS, OPEN_LOOP  # noqa: F401  (CONTROLLERS: the laws built here)
-from auvms_drake.disturbance_estimator import DisturbanceEstimator
-from auvms_drake.fuzzy_pid import FuzzyPID
-from auvms_drake.pid import PIDFeedback
-from auvms_drake.redundancy import RedundancyResolution
+from auvms_drake.control.control_law import TaskSpaceControlLaw
+from auvms_drake.control.controller_names import CONTROLLERS, OPEN_LOOP  # noqa: F401  (CONTROLLERS: the laws built here)
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
+from auvms_drake.control.fuzzy_pid import FuzzyPID
+from auvms_drake.control.pid import PIDFeedback
+from auvms_drake.control.redundancy import RedundancyResolution
 from auvms_drake.scenario import Scenario
-from auvms_drake.task_model import NominalTaskModel
-from auvms_drake.task_space import NominalModel
-from auvms_drake.trajectory import Trajectory
-from auvms_drake.trajectory_source import DesiredTrajectory
+from auvms_drake.planar.task_model import NominalTaskModel
+from auvms_drake.control.task_space import NominalModel
+from auvms_drake.control.trajectory import Trajectory
+from auvms_drake.control.trajectory_source import DesiredTrajectory
 
 
 @dataclasses.dataclass
@@ -69,7 +69,7 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     )
     trajectory = Trajectory(c.trajectory)
     if c.implementation == "fused":
-        from auvms_drake.fused_controller import FusedController
+        from auvms_drake.control.fused_controller import FusedController
 
         fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
         fused.set_name(f"controller_{law.replace('-', '_')}_fused")

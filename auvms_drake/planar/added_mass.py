@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from auvms_drake.kinematics import (
+from auvms_drake.planar.kinematics import (
     RigidBodyParams,
     body_velocity_jacobian,
     mass_matrix_and_bias,

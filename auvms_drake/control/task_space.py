@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
-from auvms_drake.hydrodynamics import HullAddedMassFastPath, assemble_mass_matrix, schur_factor, schur_solve
-from auvms_drake.joint_friction import friction_torque
-from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.planar.hydrodynamics import HullAddedMassFastPath, assemble_mass_matrix, schur_factor, schur_solve
+from auvms_drake.planar.joint_friction import friction_torque
+from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig, JointFrictionConfig
 
 INERTIAL = ("m", "Iz", "m1", "m2", "Iz1", "Iz2")

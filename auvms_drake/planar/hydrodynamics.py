@@ -14,7 +14,7 @@ complement solve of (M + K) v' = rhs. Tests hold it equal to the general laws
 added mass. The fast path costs 4.9 us per call in `timeit`, the general laws 70 us (the
 paper case, same state); `scripts/bench_plant.py` measures the whole run. The scenario's
 `water.implementation` "general" or "fused" replaces this block by the general water
-systems of auvms_drake.water (planar_water.py), tested equal (tests/test_planar_water.py).
+systems of auvms_drake.water (planar/general_water.py), tested equal (tests/test_planar_water.py).
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
     input  state (10)             plant [q; v]: m, rad, m/s, rad/s
@@ -31,9 +31,9 @@ import math
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.added_mass import added_mass_force
-from auvms_drake.drag import SCALAR_OPS, drag_generalized_force
-from auvms_drake.kinematics import RigidBodyParams
+from auvms_drake.planar.added_mass import added_mass_force
+from auvms_drake.planar.drag import SCALAR_OPS, drag_generalized_force
+from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
 
 _cos, _sin = math.cos, math.sin

@@ -1,0 +1,1 @@
+"""The controller blocks: fuzzy PID, PID, feed-forward model term, disturbance estimator, redundancy resolution, trajectory."""

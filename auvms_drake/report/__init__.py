@@ -1,0 +1,1 @@
+"""What a run writes and shows: output folders, figures, recordings, diagram graphs, progress."""
