@@ -23,7 +23,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Multiplexer
+from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
 
 from auvms_drake.control.control_law import TaskSpaceControlLaw
 from auvms_drake.control.controller_names import CONTROLLERS, OPEN_LOOP  # noqa: F401  (CONTROLLERS: the laws built here)
@@ -58,6 +58,80 @@ def initial_estimate(scenario: Scenario) -> np.ndarray:
     return np.random.default_rng([scenario.seed, 22]).uniform(-r, r, 2)
 
 
+def assemble_controller(b: DiagramBuilder, law: str, c, h: float, task, split, reference, tau_dis_0):
+    """Wires one law's controller sub-diagram around a task model and a force split, for a
+    task of any dimension m (the size of task's `mu` port) and any plant.
+
+    b: a fresh DiagramBuilder holding `task` (ports q_measured, v_measured -> mu, mu_dot,
+    task_inertia, task_bias, jacobian, null_space_force: planar NominalTaskModel or the
+    general control.plant_task_model.PlantTaskModel) and `split` (tau_ct, jacobian,
+    null_space_force, q_measured -> body_wrench_B, joint_torques: RedundancyResolution or
+    GeneralizedForceSplit). reference: the DesiredTrajectory system (mu_desired, 3 m).
+    c: the controller branch (Kc, Lambda, Gamma, fuzzy, nlpid, lpid, estimator: per-axis
+    lists of m). h: the control period. tau_dis_0: the estimator's initial value (m).
+    Returns (diagram, the Python systems in it)."""
+    m = task.GetOutputPort("mu").size()
+    b.AddSystem(reference)
+    reference.set_name("desired_trajectory")
+    if law == "proposed":
+        feedback = b.AddSystem(FuzzyPID(c.fuzzy, h))
+        feedback.set_name("fuzzy_pid")
+    else:
+        feedback = b.AddSystem(PIDFeedback(c.nlpid if law == "nl-pid" else c.lpid, h))
+        feedback.set_name("pid_feedback")
+    control_law = b.AddSystem(TaskSpaceControlLaw(law, c.Kc, c.Lambda))
+    control_law.set_name(f"control_law_{law.replace('-', '_')}")
+
+    def connect(src, src_port, dst, dst_port):
+        b.Connect(src.GetOutputPort(src_port), dst.GetInputPort(dst_port))
+
+    for dst in (feedback, control_law):
+        connect(reference, "mu_desired", dst, "mu_desired")
+        connect(task, "mu", dst, "mu")
+        connect(task, "mu_dot", dst, "mu_dot")
+    feedback_port = feedback.get_output_port(0)
+    b.Connect(feedback_port, control_law.GetInputPort("feedback"))
+    connect(task, "task_inertia", control_law, "task_inertia")
+    connect(task, "task_bias", control_law, "task_bias")
+
+    estimator = None
+    if c.estimator.enabled:
+        estimator = b.AddSystem(DisturbanceEstimator(c.estimator, c.Gamma, h, tau_dis_0))
+        estimator.set_name("disturbance_estimator")
+        connect(control_law, "tau_ct", estimator, "tau_ct")
+        connect(task, "mu_dot", estimator, "mu_dot")
+        b.Connect(feedback_port, estimator.GetInputPort("feedback"))
+        connect(task, "task_inertia", estimator, "task_inertia")
+        connect(task, "task_bias", estimator, "task_bias")
+        tau_dis = estimator.GetOutputPort("tau_dis_hat")
+    else:
+        zero = b.AddSystem(ConstantVectorSource(np.zeros(m)))
+        zero.set_name("no_disturbance_estimate")
+        tau_dis = zero.get_output_port()
+    b.Connect(tau_dis, control_law.GetInputPort("tau_dis_hat"))
+
+    connect(control_law, "tau_ct", split, "tau_ct")
+    connect(task, "jacobian", split, "jacobian")
+    connect(task, "null_space_force", split, "null_space_force")
+
+    diagnostics = b.AddSystem(Multiplexer([m, m, m]))
+    diagnostics.set_name("diagnostics")
+    b.Connect(control_law.GetOutputPort("tau_ct"), diagnostics.get_input_port(0))
+    b.Connect(feedback_port, diagnostics.get_input_port(1))
+    b.Connect(tau_dis, diagnostics.get_input_port(2))
+
+    q_in = b.ExportInput(task.GetInputPort("q_measured"), "q_measured")
+    b.ConnectInput(q_in, split.GetInputPort("q_measured"))
+    b.ExportInput(task.GetInputPort("v_measured"), "v_measured")
+    b.ExportOutput(split.GetOutputPort("body_wrench_B"), "body_wrench_B")
+    b.ExportOutput(split.GetOutputPort("joint_torques"), "joint_torques")
+    b.ExportOutput(diagnostics.get_output_port(), "diagnostics")
+    diagram = b.Build()
+    diagram.set_name(f"controller_{law.replace('-', '_')}")
+    python = [s for s in (reference, task, feedback, control_law, estimator, split) if s is not None]
+    return diagram, python
+
+
 def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     """The controller sub-diagram for law 'proposed', 'nl-pid' or 'l-pid'."""
     if law not in CONTROLLERS:
@@ -76,71 +150,12 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
         return ControllerHandles(fused, model, trajectory, [fused])
     init = scenario.initial
     b = DiagramBuilder()
-    reference = b.AddSystem(DesiredTrajectory(trajectory))
-    reference.set_name("desired_trajectory")
     ns = c.null_space
     task = b.AddSystem(
         NominalTaskModel(model, [init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit, h)
     )
     task.set_name("nominal_task_model")
-    if law == "proposed":
-        feedback = b.AddSystem(FuzzyPID(c.fuzzy, h))
-        feedback.set_name("fuzzy_pid")
-    else:
-        feedback = b.AddSystem(PIDFeedback(c.nlpid if law == "nl-pid" else c.lpid, h))
-        feedback.set_name("pid_feedback")
-    control_law = b.AddSystem(TaskSpaceControlLaw(law, c.Kc, c.Lambda))
-    control_law.set_name(f"control_law_{law.replace('-', '_')}")
     redundancy = b.AddSystem(RedundancyResolution())
     redundancy.set_name("redundancy_resolution")
-
-    def connect(src, src_port, dst, dst_port):
-        b.Connect(src.GetOutputPort(src_port), dst.GetInputPort(dst_port))
-
-    for dst in (feedback, control_law):
-        connect(reference, "mu_desired", dst, "mu_desired")
-        connect(task, "mu", dst, "mu")
-        connect(task, "mu_dot", dst, "mu_dot")
-    feedback_port = feedback.get_output_port(0)
-    b.Connect(feedback_port, control_law.GetInputPort("feedback"))
-    connect(task, "task_inertia", control_law, "task_inertia")
-    connect(task, "task_bias", control_law, "task_bias")
-
-    estimator = None
-    if c.estimator.enabled:
-        estimator = b.AddSystem(DisturbanceEstimator(c.estimator, c.Gamma, h, initial_estimate(scenario)))
-        estimator.set_name("disturbance_estimator")
-        connect(control_law, "tau_ct", estimator, "tau_ct")
-        connect(task, "mu_dot", estimator, "mu_dot")
-        b.Connect(feedback_port, estimator.GetInputPort("feedback"))
-        connect(task, "task_inertia", estimator, "task_inertia")
-        connect(task, "task_bias", estimator, "task_bias")
-        tau_dis = estimator.GetOutputPort("tau_dis_hat")
-    else:
-        from pydrake.systems.primitives import ConstantVectorSource
-
-        zero = b.AddSystem(ConstantVectorSource(np.zeros(2)))
-        zero.set_name("no_disturbance_estimate")
-        tau_dis = zero.get_output_port()
-    b.Connect(tau_dis, control_law.GetInputPort("tau_dis_hat"))
-
-    connect(control_law, "tau_ct", redundancy, "tau_ct")
-    connect(task, "jacobian", redundancy, "jacobian")
-    connect(task, "null_space_force", redundancy, "null_space_force")
-
-    diagnostics = b.AddSystem(Multiplexer([2, 2, 2]))
-    diagnostics.set_name("diagnostics")
-    b.Connect(control_law.GetOutputPort("tau_ct"), diagnostics.get_input_port(0))
-    b.Connect(feedback_port, diagnostics.get_input_port(1))
-    b.Connect(tau_dis, diagnostics.get_input_port(2))
-
-    q_in = b.ExportInput(task.GetInputPort("q_measured"), "q_measured")
-    b.ConnectInput(q_in, redundancy.GetInputPort("q_measured"))
-    b.ExportInput(task.GetInputPort("v_measured"), "v_measured")
-    b.ExportOutput(redundancy.GetOutputPort("body_wrench_B"), "body_wrench_B")
-    b.ExportOutput(redundancy.GetOutputPort("joint_torques"), "joint_torques")
-    b.ExportOutput(diagnostics.get_output_port(), "diagnostics")
-    diagram = b.Build()
-    diagram.set_name(f"controller_{law.replace('-', '_')}")
-    python = [s for s in (reference, task, feedback, control_law, estimator, redundancy) if s is not None]
+    diagram, python = assemble_controller(b, law, c, h, task, redundancy, DesiredTrajectory(trajectory), initial_estimate(scenario))
     return ControllerHandles(diagram, model, trajectory, python)
