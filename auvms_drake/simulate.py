@@ -199,6 +199,11 @@ def timeseries(sim: BuiltSimulation) -> dict[str, np.ndarray]:
     return {k: v[:n] for k, v in series.items()}
 
 
+# Names of the task axes, in order: the planar task is (x, y), the 3-D point task (x, y, z),
+# the pose task adds the orientation error's components (rx, ry, rz).
+TASK_AXES = ("x", "y", "z", "rx", "ry", "rz")
+
+
 def tracking_metrics(series, after: float = 0.0) -> dict:
     """Per axis: max |e|, RMS of e over the samples, and L2 = sqrt(integral e^2 dt).
 
@@ -210,7 +215,7 @@ def tracking_metrics(series, after: float = 0.0) -> dict:
     t = series["t"][keep]
     err = series["ee_desired"][keep] - series["ee"][keep]
     out = {}
-    for k, axis in enumerate("xy"):
+    for k, axis in enumerate(TASK_AXES[: err.shape[1]]):
         e = err[:, k]
         out[axis] = {
             "max_error": float(np.max(np.abs(e))),

@@ -32,6 +32,7 @@ import typing
 
 from pydrake.systems.analysis import SimulatorConfig
 
+from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig, PIDGains
 from auvms_drake.vehicle import bluerov2_heavy as rov
 from auvms_drake.vehicle.current import ConstantCurrent3D, GaussMarkovCurrent3D
 from auvms_drake.vehicle.sensors import StateSensorConfig
@@ -246,6 +247,74 @@ class InitialState3D:
     joint_velocities: typing.List[float] = dc.field(default_factory=list)
 
 
+# ---------------------------------------------------------------- controller
+def _per_axis(value, m=3):
+    return dc.field(default_factory=lambda: [value] * m)
+
+
+def _fuzzy_3d():
+    # The planar defaults (eq. 34's linear-average reading, scenario.FuzzyPIDConfig) on each of
+    # the three axes: the gains are per unit of task error and acceleration, not of the plant.
+    return FuzzyPIDConfig(Ke=[10.0] * 3, Kd=[10.0 / 3.0] * 3, K1=[0.3] * 3, K2=[0.9] * 3)
+
+
+def _nlpid_3d():
+    return PIDGains(KP=[3.4] * 3, KI=[4.0] * 3, KD=[1.0] * 3)
+
+
+def _lpid_3d():
+    # The planar rule (scenario._lpid_gains, docs/control.md), applied to this plant and fixed
+    # before the uncertain comparison: KP = KI = k, KD = 0.12 k, the smallest k of
+    # {200, 500, 1000, 2000} whose ideal-condition run keeps the max error after 5 s below 5 mm
+    # (docs/results.md section 8 gives the measured values).
+    return PIDGains(KP=[500.0] * 3, KI=[500.0] * 3, KD=[60.0] * 3, integral_limit=1.0)
+
+
+@dc.dataclass
+class PostureConfig:
+    """The null-space posture loop (redundancy resolution, docs/control.md section 9).
+
+    PID on the vehicle's attitude error (roll and pitch to level, heading to its initial
+    value; an SO(3) error, rad) and on every arm joint's error to its nominal (the initial
+    joint positions), as accelerations through the nominal inverse dynamics, projected so
+    that the end effector does not feel them. Gains 1/s^2, 1/s, 1/s^3; a single number fills
+    every joint. integral_limit bounds each integrated error (rad s).
+    """
+
+    attitude_kp: typing.List[float] = _f(4.0, 4.0, 4.0)
+    attitude_kd: typing.List[float] = _f(4.0, 4.0, 4.0)
+    attitude_ki: typing.List[float] = _f(2.0, 2.0, 2.0)
+    joint_kp: typing.List[float] = _f(4.0)
+    joint_kd: typing.List[float] = _f(4.0)
+    joint_ki: typing.List[float] = _f(2.0)
+    integral_limit: float = 1.0
+
+
+@dc.dataclass
+class VehicleControllerConfig:
+    """The paper's three laws on the 3-D vehicle (issue 11; docs/control.md section 9).
+
+    task "position": the tool point p_WT (model.tool_frame), three axes [x, y, z] of W.
+    Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis, as the planar controller's.
+    uncertainty: the nominal model holds `uncertainty` x the true inertias, added mass,
+    damping and buoyancy (0.8: the paper's 20 %); uncertainty_factors overrides one
+    category (control/nominal_plant.UNCERTAIN_CATEGORIES). period: the control sample (s).
+    """
+
+    period: float = 0.01
+    task: str = "position"
+    Kc: typing.List[float] = _per_axis(5.0)
+    Lambda: typing.List[float] = _per_axis(3.0)
+    Gamma: typing.List[float] = _per_axis(2.0)
+    uncertainty: float = 0.8
+    uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
+    fuzzy: FuzzyPIDConfig = dc.field(default_factory=_fuzzy_3d)
+    lpid: PIDGains = dc.field(default_factory=_lpid_3d)
+    nlpid: PIDGains = dc.field(default_factory=_nlpid_3d)
+    estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
+    posture: PostureConfig = dc.field(default_factory=PostureConfig)
+
+
 def _default_simulator():
     # Fixed-step RK3 at 10 ms, as the planar scenario and vehicle/open_loop.py: every lag
     # is >= 10 ms and the sensors sample at 100 Hz anyway (docs/vehicles.md: accuracy of
@@ -270,10 +339,11 @@ class VehicleScenario:
     sensors: StateSensorConfig = dc.field(default_factory=StateSensorConfig)
     open_loop: OpenLoopCommand3D = dc.field(default_factory=OpenLoopCommand3D)
     initial: InitialState3D = dc.field(default_factory=InitialState3D)
+    controller: VehicleControllerConfig = dc.field(default_factory=VehicleControllerConfig)
     simulator: SimulatorConfig = dc.field(default_factory=_default_simulator)
 
 
 __all__ = [
     "KIND", "VehicleScenario", "ModelConfig", "WaterConfig", "Coefficients", "Cylinder", "Sphere", "Box",
-    "Ellipsoid", "ThrusterUnit", "ThrustersConfig", "WrenchDisturbance", "OpenLoopCommand3D", "InitialState3D",
+    "Ellipsoid", "ThrusterUnit", "VehicleControllerConfig", "PostureConfig", "ThrustersConfig", "WrenchDisturbance", "OpenLoopCommand3D", "InitialState3D",
 ]
