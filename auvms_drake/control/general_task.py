@@ -1,0 +1,95 @@
+"""Task-space model and null-space posture force of any AUVMS at one sample.
+
+    model = GeneralTaskModel(NominalPlant(...), EndEffectorTask(...), Posture(...))
+    terms = model.terms(q, v, posture_integral)
+
+The general form of control/task_space.task_terms (the planar hand path), in the same
+structure: M^, h^ from the nominal plant (nominal_plant.py), mu, J, Jdot v from the task
+(task_kinematics.py), a_0 from the posture PID (posture.py), then operational_space.py:
+
+    Lambda = (J M^-1 J')^-1,   eta = Lambda (J M^-1 h^ - Jdot v)
+    tau_null = N' (M^ a_0 + h^) = M^ a_0 + h^ - J' Lambda (J a_0 + J M^-1 h^)
+
+a_0 on the free coordinates (a floating body's translation, prismatic joints): where the task
+Jacobian's free columns J_f have full row rank m (a point task: J_f = S, the axis selection,
+for any vehicle) they are chosen as a_f = -J_f^+ J a_0|held, so that J a_0 = 0 and the posture
+moves in the null space with the vehicle carrying the end effector: N' (M^ a_0 + h^) then
+produces exactly a_0 in the nominal model. Otherwise (the 6-axis pose task: a vehicle's three
+translations cannot keep a pose) a_f = 0 and the projection gives the dynamically consistent
+part (I - Jbar J) a_0.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from auvms_drake.control.nominal_plant import NominalPlant
+from auvms_drake.control.operational_space import OperationalSpace
+from auvms_drake.control.posture import Posture
+from auvms_drake.control.task_kinematics import EndEffectorTask
+
+
+@dc.dataclass(frozen=True)
+class GeneralTaskTerms:
+    """One sample's task-space model (arrays; J row-major when flattened)."""
+
+    mu: np.ndarray  # (m,)
+    mu_dot: np.ndarray  # (m,)
+    Lambda: np.ndarray  # (m, m)
+    eta: np.ndarray  # (m,)
+    J: np.ndarray  # (m, nv)
+    tau_null: np.ndarray  # (nv,)
+    Jdot_v: np.ndarray  # (m,)
+
+
+def _constant_free_columns(nominal: NominalPlant, task: EndEffectorTask, free, trials=4):
+    """J[:, free] if it is the same at random states (to 1e-12), else None."""
+    plant = nominal.plant
+    ctx = plant.CreateDefaultContext()
+    rng = np.random.default_rng(11)
+    quaternions = [j.position_start() for j in (plant.get_joint(i) for i in plant.GetJointIndices())
+                   if j.type_name() == "quaternion_floating"]
+    first = None
+    for _ in range(trials):
+        q = rng.normal(size=plant.num_positions())
+        for s in quaternions:
+            q[s:s + 4] /= np.linalg.norm(q[s:s + 4])
+        plant.SetPositionsAndVelocities(ctx, np.concatenate((q, rng.normal(size=plant.num_velocities()))))
+        J = task.evaluate(ctx, plant.GetVelocities(ctx))[2][:, free]
+        if first is None:
+            first = J
+        elif np.abs(J - first).max() > 1e-12:
+            return None
+    return first
+
+
+class GeneralTaskModel:
+    """terms(q, v, integral) of the module docstring."""
+
+    def __init__(self, nominal: NominalPlant, task: EndEffectorTask, posture: Posture):
+        if task.plant is not nominal.plant:
+            raise ValueError("the task must be built on the nominal plant (EndEffectorTask(nominal.plant, ...))")
+        self.nominal, self.task, self.posture = nominal, task, posture
+        self.m, self.nv = task.m, nominal.nv
+        self._os = OperationalSpace(self.m, self.nv)
+        self._a0 = np.zeros(self.nv)
+        free = posture.free
+        J_f = _constant_free_columns(nominal, task, free) if len(free) else None
+        # a_f = P (J a_0|held) with P = -J_f^+, where J_f is constant with full row rank m.
+        self._free_map = None
+        if J_f is not None and np.linalg.matrix_rank(J_f) == self.m:
+            self._free_map = -np.linalg.pinv(J_f)
+
+    def terms(self, q, v, integral) -> GeneralTaskTerms:
+        nominal = self.nominal
+        v = np.asarray(v, dtype=float)
+        nominal.set_state(q, v)
+        M, h = nominal.dynamics(q, v, set_state=False)
+        mu, mu_dot, J, Jdot_v = self.task.evaluate(nominal.context, v)
+        a0 = self.posture.acceleration(q, v, integral, self._a0)
+        if self._free_map is not None:
+            a0[self.posture.free] = self._free_map @ (J @ a0)  # a0's free part is zero here
+        Lambda, eta, tau_null = self._os.compute(M, h, J, Jdot_v, a0)
+        return GeneralTaskTerms(mu, mu_dot, Lambda, eta, J, tau_null, Jdot_v)

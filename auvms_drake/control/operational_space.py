@@ -1,0 +1,103 @@
+"""Operational-space terms of any task on any system (pure NumPy, no Drake).
+
+Given the (nominal) equations of motion M v' + h = tau (n coordinates) and a task of
+m <= n coordinates with mu' = J v, mu'' = J v' + Jdot v (Khatib 1987):
+
+    Lambda = (J M^-1 J')^-1                  task inertia (m x m)
+    eta    = Lambda (J M^-1 h - Jdot v)      task bias, so that Lambda mu'' + eta = F
+    Jbar   = M^-1 J' Lambda                  dynamically consistent inverse of J
+    N'     = I - J' Jbar'                    null-space projector of generalized forces
+
+for tau = J' F + N' tau_0 and any tau_0: N' tau_0 never changes mu''. The posture force
+used here is the projected inverse dynamics of a wanted acceleration a_0,
+
+    tau_null = N' (M a_0 + h) = M a_0 + h - J' Lambda (J a_0 + J M^-1 h)
+
+which, with the task force J' F added, gives v' = a_0 + Jbar (F - eta - Lambda J a_0)
+... i.e. the dynamically consistent projection (I - Jbar J) a_0 of a_0 in the null space.
+When a_0 is chosen with J a_0 = 0 (the planar controller's choice, control/task_space.py)
+the bracket reduces to M a_0 + h - J' (Lambda J M^-1 h) and the motion is exactly a_0.
+
+Everything is one factorisation of M per sample (Cholesky: M is symmetric positive
+definite) applied to [J' h] at once; arrays are preallocated by `OperationalSpace` for a
+fixed (m, n) so that a call allocates little (this runs at every 10 ms sample).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+try:  # LAPACK's Cholesky factor-and-solve (dposv), ~3x faster than np.linalg.solve on 10 x 10;
+    # scipy is optional (not a dependency): without it np.linalg.solve does the same job.
+    from scipy.linalg import lapack as _lapack
+
+    _posv = _lapack.dposv
+except ImportError:  # pragma: no cover
+    _posv = None
+
+
+def cholesky_solve(M, B):
+    """X with M X = B for a symmetric positive definite M (B a matrix or a vector)."""
+    if _posv is not None:
+        _, X, info = _posv(M, B, lower=1)
+        if info == 0:
+            return X
+    return np.linalg.solve(M, B)
+
+
+def task_space(M, h, J, Jdot_v):
+    """(Lambda, eta, Jbar, x_h) of the module docstring; x_h = M^-1 h."""
+    M = np.asarray(M, dtype=float)
+    J = np.atleast_2d(np.asarray(J, dtype=float))
+    m = J.shape[0]
+    X = cholesky_solve(M, np.column_stack((J.T, h)))
+    MinvJt, x_h = X[:, :m], X[:, m]
+    Lambda = np.linalg.inv(J @ MinvJt)
+    Lambda = 0.5 * (Lambda + Lambda.T)
+    eta = Lambda @ (J @ x_h - np.asarray(Jdot_v, dtype=float))
+    return Lambda, eta, MinvJt @ Lambda, x_h
+
+
+def null_space_projector(M, J, Lambda=None):
+    """N' = I - J' Jbar' (n x n), the projector of generalized forces into the null space."""
+    M = np.asarray(M, dtype=float)
+    J = np.atleast_2d(np.asarray(J, dtype=float))
+    MinvJt = cholesky_solve(M, J.T.copy())
+    if Lambda is None:
+        Lambda = np.linalg.inv(J @ MinvJt)
+    Jbar = MinvJt @ Lambda
+    return np.eye(M.shape[0]) - J.T @ Jbar.T
+
+
+def posture_force(M, h, J, Lambda, x_h, a0):
+    """tau_null = N' (M a_0 + h) = M a_0 + h - J' Lambda (J a_0 + J x_h), x_h = M^-1 h."""
+    return M @ a0 + h - J.T @ (Lambda @ (J @ (a0 + x_h)))
+
+
+class OperationalSpace:
+    """The module's terms for a fixed (m, n), with the work arrays kept between calls.
+
+    `compute(M, h, J, Jdot_v, a0)` returns (Lambda, eta, tau_null) as arrays owned by this
+    object (overwritten at the next call: copy what you keep).
+    """
+
+    def __init__(self, m: int, n: int):
+        if not 1 <= m <= n:
+            raise ValueError(f"a task needs 1 <= m <= n coordinates, got m = {m}, n = {n}")
+        self.m, self.n = m, n
+        self._rhs = np.zeros((n, m + 1), order="F")  # [J' h], Fortran order for LAPACK
+
+    def compute(self, M, h, J, Jdot_v, a0):
+        m = self.m
+        rhs = self._rhs
+        rhs[:, :m] = J.T
+        rhs[:, m] = h
+        X = cholesky_solve(M, rhs)
+        MinvJt, x_h = X[:, :m], X[:, m]
+        Lambda = np.linalg.inv(J @ MinvJt)
+        Lambda += Lambda.T
+        Lambda *= 0.5
+        Jx_h = J @ x_h
+        eta = Lambda @ (Jx_h - Jdot_v)
+        tau_null = M @ a0 + h - J.T @ (Lambda @ (J @ a0 + Jx_h))
+        return Lambda, eta, tau_null
