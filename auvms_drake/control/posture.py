@@ -47,19 +47,21 @@ def quaternion_to_rotation(wxyz):
 
 
 def rotation_vector(R):
-    """phi (3) with R = exp(S(phi)), |phi| <= pi: the axis-angle of a rotation matrix."""
+    """phi (3) with R = exp(S(phi)), |phi| <= pi: the axis-angle of a rotation matrix.
+
+    The angle from atan2(sin, cos) (acos alone loses half the digits near 0 and pi); near pi
+    the axis from the symmetric part, sym(R) = cos(a) I + (1 - cos(a)) n n'."""
     c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    c = min(1.0, max(-1.0, c))
-    angle = math.acos(c)
     s = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])  # 2 sin(angle) axis
+    sin = 0.5 * math.sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
+    angle = math.atan2(sin, c)
     if angle < 1e-6:
         return 0.5 * s  # sin(angle) ~ angle
-    if math.pi - angle > 1e-6:
-        return (angle / (2.0 * math.sin(angle))) * s
-    # Near pi: axis from the symmetric part, R + I = 2 a a' (up to rounding); sign from s.
-    B = 0.5 * (R + np.eye(3))
-    k = int(np.argmax(np.diag(B)))
-    axis = B[:, k] / math.sqrt(max(B[k, k], 1e-300))
+    if math.pi - angle > 1e-3:
+        return (angle / (2.0 * sin)) * s
+    A = (0.5 * (R + R.T) - c * np.eye(3)) / (1.0 - c)  # n n'
+    k = int(np.argmax(np.diag(A)))
+    axis = A[:, k] / math.sqrt(A[k, k])
     if axis @ s < 0:
         axis = -axis
     return angle * axis

@@ -1,0 +1,350 @@
+"""The general task model and redundancy resolution (any AUVMS) against independent results:
+pure linear algebra written here, the simulated plant-with-water diagram, finite differences
+of Drake's forward kinematics, Drake's own generalized forces, and the planar hand path."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RotationMatrix
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.tree import MultibodyForces
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from auvms_drake.control import operational_space as osp
+from auvms_drake.control.force_split import GeneralizedForceSplit
+from auvms_drake.control.general_task import GeneralTaskModel
+from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms, uncertainty_factors
+from auvms_drake.control.plant_task_model import PlantTaskModel
+from auvms_drake.control.posture import Posture, rotation_vector
+from auvms_drake.control.redundancy import split_task_force
+from auvms_drake.control.task_kinematics import EndEffectorTask
+from auvms_drake.control.task_space import NominalModel
+from auvms_drake.planar.general_water import planar_hydro_bodies
+from auvms_drake.planar.kinematics import RigidBodyParams
+from auvms_drake.planar.task_model import NominalTaskModel
+from auvms_drake.scenario_io import load_scenario
+from auvms_drake.vehicle.model import level_trim
+from auvms_drake.vehicle.simulation import _level, add_model, hydro_bodies, initial_state, plant_layout
+from auvms_drake.water import add_water
+
+TOOL = "alpha_tcp"
+
+
+# ---------------------------------------------------------------- fixtures
+@pytest.fixture(scope="module")
+def rov():
+    """The shipped BlueROV2 Heavy + arm: its scenario, a plant, q0 and its water bodies (trimmed)."""
+    s = load_scenario("bluerov2_heavy_alpha")
+    plant = MultibodyPlant(0.0)
+    add_model(plant, s.model)
+    plant.Finalize()
+    layout = plant_layout(plant, s)
+    q0, _ = initial_state(plant, layout, s)
+    bodies = hydro_bodies(plant, s.water)
+    trim = level_trim(plant, _level(q0, layout), bodies, s.water.density, vehicle_body=s.model.vehicle_body)
+    bodies = hydro_bodies(plant, s.water, trim, s.model.vehicle_body)
+    return dict(scenario=s, plant=plant, q0=q0, bodies=bodies, add=lambda p: add_model(p, s.model))
+
+
+def _random_state(rng, q0, spread=0.4, speed=0.4):
+    q = q0 + spread * rng.normal(size=q0.size)
+    q[:4] /= np.linalg.norm(q[:4])
+    return q, speed * rng.normal(size=q0.size - 1)
+
+
+def _block_outputs(system, q, v, integral=None):
+    context = system.CreateDefaultContext()
+    system.GetInputPort("q_measured").FixValue(context, q)
+    system.GetInputPort("v_measured").FixValue(context, v)
+    if integral is not None:
+        context.SetDiscreteState(np.asarray(integral, dtype=float))
+    names = ("mu", "mu_dot", "task_inertia", "task_bias", "jacobian", "null_space_force")
+    return {n: system.GetOutputPort(n).Eval(context) for n in names}, context
+
+
+# ---------------------------------------------------------------- pure numerics
+def test_operational_space_terms_for_any_task_size(rng):
+    """Lambda mu'' + eta = F for tau = J' F + N' tau_0 with any tau_0, m = 1..n, against the
+    textbook formulas written here (explicit inverses)."""
+    n = 7
+    for m in (1, 3, 6, 7):
+        A = rng.normal(size=(n, n))
+        M = A @ A.T + n * np.eye(n)
+        h, J, jdv = rng.normal(size=n), rng.normal(size=(m, n)), rng.normal(size=m)
+        Minv = np.linalg.inv(M)
+        Lambda_ref = np.linalg.inv(J @ Minv @ J.T)
+        Lambda, eta, Jbar, x_h = osp.task_space(M, h, J, jdv)
+        np.testing.assert_allclose(Lambda, Lambda_ref, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(Jbar, Minv @ J.T @ Lambda_ref, rtol=1e-10, atol=1e-12)
+        Nt = osp.null_space_projector(M, J)
+        np.testing.assert_allclose(Nt, np.eye(n) - J.T @ (Minv @ J.T @ Lambda_ref).T, atol=1e-10)
+        a0 = rng.normal(size=n)
+        tau_null = osp.posture_force(M, h, J, Lambda, x_h, a0)
+        np.testing.assert_allclose(tau_null, Nt @ (M @ a0 + h), atol=1e-9)
+        L2, eta2, tau2 = osp.OperationalSpace(m, n).compute(M, h, J, jdv, a0)
+        np.testing.assert_allclose(L2, Lambda, atol=1e-12)
+        np.testing.assert_allclose(eta2, eta, atol=1e-12)
+        np.testing.assert_allclose(tau2, tau_null, atol=1e-12)
+        F, tau0 = rng.normal(size=m), rng.normal(size=n)
+        for extra in (np.zeros(n), tau_null, Nt @ tau0):
+            mu_ddot = J @ Minv @ (J.T @ F + extra - h) + jdv
+            np.testing.assert_allclose(Lambda_ref @ mu_ddot + eta, F, atol=1e-9)
+    with pytest.raises(ValueError, match="1 <= m <= n"):
+        osp.OperationalSpace(8, 7)
+
+
+def test_rotation_vector_is_the_axis_angle_also_near_pi(rng):
+    for angle in (0.0, 1e-8, 0.3, 2.0, math.pi - 1e-9, math.pi):
+        for _ in range(5):
+            axis = rng.normal(size=3)
+            axis /= np.linalg.norm(axis)
+            R = RotationMatrix(AngleAxis(angle, axis)).matrix()
+            phi = rotation_vector(R)
+            # The same rotation, |phi| = angle (at pi the sign of the axis is free).
+            n = np.linalg.norm(phi)
+            back = np.eye(3) if n == 0 else RotationMatrix(AngleAxis(n, phi / n)).matrix()
+            np.testing.assert_allclose(back, R, atol=1e-8)
+            assert abs(n - angle) < 1e-8
+
+
+# ---------------------------------------------------------------- the nominal plant
+def test_uncertainty_categories_scale_what_they_name(rov):
+    with pytest.raises(ValueError, match="unknown uncertainty category"):
+        uncertainty_factors(0.8, {"mass_matrix": 1.0})
+    exact = NominalPlant(rov["add"], rov["bodies"])
+    half_mass = NominalPlant(rov["add"], rov["bodies"], factors={"mass": 0.5})
+    q = rov["q0"]
+    exact.set_state(q, np.zeros(10))
+    half_mass.set_state(q, np.zeros(10))
+    m_true = sum(b.default_mass() for b in (rov["plant"].get_body(i) for i in rov["plant"].GetBodyIndices(rov["plant"].GetModelInstanceByName("bluerov2_heavy_alpha"))))
+    assert exact.plant.CalcTotalMass(exact.context) == pytest.approx(m_true)
+    assert half_mass.plant.CalcTotalMass(half_mass.context) == pytest.approx(0.5 * m_true)
+    # The vehicle's inertia about its centre of mass is untouched by the mass factor.
+    body = half_mass.plant.GetBodyByName("bluerov2")
+    M_true = body.default_spatial_inertia()
+    M_half = body.CalcSpatialInertiaInBodyFrame(half_mass.context)
+    np.testing.assert_allclose(M_half.Shift(M_half.get_com()).CalcRotationalInertia().CopyToFullMatrix3(),
+                               M_true.Shift(M_true.get_com()).CalcRotationalInertia().CopyToFullMatrix3(), atol=1e-12)
+    water = NominalPlant(rov["add"], rov["bodies"], factor=0.7)
+    for b0, b in zip(rov["bodies"], water.hydro_bodies):
+        assert b.volume == pytest.approx(0.7 * b0.volume)
+        np.testing.assert_allclose(b.added_mass, 0.7 * b0.validated().added_mass)
+
+
+def test_3d_nominal_model_with_factor_one_is_the_simulated_plant_in_still_water(rov, rng):
+    """M^-1 (tau - h^) equals v' of the plant with add_water's buoyancy, drag and exact added
+    mass (CalcTimeDerivatives of the diagram) at random states and generalized forces."""
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(MultibodyPlant(0.0))
+    rov["add"](plant)
+    plant.Finalize()
+    nv = plant.num_velocities()
+    source = builder.AddSystem(ConstantVectorSource(np.zeros(nv)))
+    add_water(builder, plant, rov["bodies"], rho=rov["scenario"].water.density, applied_generalized_force=source.get_output_port())
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    nominal = NominalPlant(rov["add"], rov["bodies"], rho=rov["scenario"].water.density)
+    for _ in range(6):
+        q, v = _random_state(rng, rov["q0"])
+        tau = 5.0 * rng.normal(size=nv)
+        source.get_mutable_source_value(source.GetMyMutableContextFromRoot(context)).set_value(tau)
+        plant.SetPositionsAndVelocities(plant.GetMyMutableContextFromRoot(context), np.r_[q, v])
+        vdot = diagram.EvalTimeDerivatives(context).get_vector().CopyToVector()[-nv:]
+        M, h = nominal.dynamics(q, v)
+        np.testing.assert_allclose(np.linalg.solve(M, tau - h), vdot, rtol=1e-9, atol=1e-9 * np.abs(vdot).max())
+
+
+# ---------------------------------------------------------------- the task and the null space
+def _finite_difference_task(plant, frame, q, v, vdot, pose, dt=1e-5):
+    """(mu', mu'') of the tool point by central differences of Drake's forward kinematics
+    (positions and rotations only), along q' = N(q) v, v' = vdot."""
+    ctx = plant.CreateDefaultContext()
+    F = plant.GetFrameByName(frame)
+
+    def pose_at(qq):
+        plant.SetPositions(ctx, qq)
+        X = F.CalcPoseInWorld(ctx)
+        return X.translation(), X.rotation().matrix()
+
+    def step(qq, vv, s):
+        plant.SetPositionsAndVelocities(ctx, np.r_[qq, vv])
+        qn = qq + s * plant.MapVelocityToQDot(ctx, vv)
+        qn[:4] /= np.linalg.norm(qn[:4])
+        return qn
+
+    def rate(qq, vv):  # [v_WP; w_WF] by differences of the pose
+        qp, qm = step(qq, vv, dt), step(qq, vv, -dt)
+        (pp, Rp), (pm, Rm) = pose_at(qp), pose_at(qm)
+        lin = (pp - pm) / (2 * dt)
+        W = (Rp - Rm) / (2 * dt) @ pose_at(qq)[1].T
+        ang = 0.5 * np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]])
+        return np.r_[lin, ang] if pose else lin
+
+    mu_dot = rate(q, v)
+    qp, qm = step(q, v, dt), step(q, v, -dt)
+    mu_ddot = (rate(qp, v + dt * vdot) - rate(qm, v - dt * vdot)) / (2 * dt)
+    return mu_dot, mu_ddot
+
+
+@pytest.mark.parametrize("pose", [False, True], ids=["point_xyz", "pose"])
+def test_3d_task_dynamics_hold_for_any_null_space_force(rov, rng, pose):
+    """PlantTaskModel's outputs on the 3-D model (factor 0.8): mu' = J v and mu'' (finite
+    differences of the kinematics) satisfy Lambda mu'' + eta = F for tau = J' F + N' tau_0
+    with the block's N' tau_0 and any other null-space force N' tau_r (N' built here)."""
+    nominal = NominalPlant(rov["add"], rov["bodies"], factor=0.8, rho=rov["scenario"].water.density)
+    R_WD = RotationMatrix(AngleAxis(0.4, [0.0, 0.6, 0.8])).matrix()
+    task = EndEffectorTask(nominal.plant, TOOL, axes="xyz", pose=pose, R_WD=R_WD)
+    posture = Posture(nominal.plant, rov["q0"], rng.uniform(1, 5, 7), rng.uniform(1, 5, 7), rng.uniform(0, 2, 7))
+    block = PlantTaskModel(GeneralTaskModel(nominal, task, posture))
+    m, nv = task.m, 10
+    for _ in range(4):
+        q, v = _random_state(rng, rov["q0"])
+        out, _ = _block_outputs(block, q, v, rng.uniform(-0.5, 0.5, 7))
+        Lambda, eta = out["task_inertia"].reshape(m, m), out["task_bias"]
+        J, tau_null = out["jacobian"].reshape(m, nv), out["null_space_force"]
+        M, h = nominal.dynamics(q, v)
+        Minv = np.linalg.inv(M)
+        Nt = np.eye(nv) - J.T @ np.linalg.inv(J @ Minv @ J.T) @ J @ Minv
+        F, tau_r = 3.0 * rng.normal(size=m), 3.0 * rng.normal(size=nv)
+        for extra in (tau_null, tau_null + Nt @ tau_r):
+            vdot = Minv @ (J.T @ F + extra - h)
+            mu_dot, mu_ddot = _finite_difference_task(nominal.plant, TOOL, q, v, vdot, pose)
+            np.testing.assert_allclose(out["mu_dot"], mu_dot, atol=1e-7)
+            np.testing.assert_allclose(Lambda @ mu_ddot + eta, F, atol=2e-5 * (1 + np.abs(F).max()))
+        # The null-space force does not move the task (same mu'' as tau = J' F alone).
+        vdot0 = Minv @ (J.T @ F - h)
+        np.testing.assert_allclose(J @ vdot, J @ vdot0, atol=1e-9 * (1 + np.abs(J @ vdot0).max()))
+        # mu: the tool point (and orientation error) from Drake's pose, here independently.
+        ctx = nominal.plant.CreateDefaultContext()
+        nominal.plant.SetPositions(ctx, q)
+        X = nominal.plant.GetFrameByName(TOOL).CalcPoseInWorld(ctx)
+        np.testing.assert_allclose(out["mu"][:3], X.translation(), atol=1e-12)
+        if pose:
+            aa = RotationMatrix(R_WD.T @ X.rotation().matrix()).ToAngleAxis()
+            np.testing.assert_allclose(out["mu"][3:], R_WD @ (aa.angle() * aa.axis()), atol=1e-9)
+
+
+def test_3d_point_task_posture_force_produces_the_posture_pid_acceleration(rov, rng):
+    """With F = Lambda J M^-1 h (no task acceleration demand), tau = J' F + N' tau_0 moves the
+    nominal model with exactly a_0: the PID on the vehicle's attitude (rotation vector of
+    R_WD' R_WB, R_WD level at the initial heading) and on the arm joints, written here with
+    Drake's AngleAxis, and the vehicle's translation chosen so that J a_0 = 0."""
+    nominal = NominalPlant(rov["add"], rov["bodies"], factor=0.8, rho=rov["scenario"].water.density)
+    q_nominal = rov["q0"].copy()
+    R0 = RotationMatrix(AngleAxis(0.9, [0.0, 0.0, 1.0])) @ RotationMatrix(AngleAxis(0.1, [1.0, 0.0, 0.0]))
+    q_nominal[:4] = R0.ToQuaternion().wxyz()
+    kp, kd, ki = rng.uniform(1, 5, 7), rng.uniform(1, 5, 7), rng.uniform(0, 2, 7)
+    task = EndEffectorTask(nominal.plant, TOOL, axes="xyz")
+    block = PlantTaskModel(GeneralTaskModel(nominal, task, Posture(nominal.plant, q_nominal, kp, kd, ki)))
+    yaw0 = math.atan2(R0.matrix()[1, 0], R0.matrix()[0, 0])
+    R_WD = RotationMatrix(AngleAxis(yaw0, [0.0, 0.0, 1.0])).matrix()
+    for _ in range(4):
+        q, v = _random_state(rng, q_nominal, spread=0.3)
+        integral = rng.uniform(-0.5, 0.5, 7)
+        out, _ = _block_outputs(block, q, v, integral)
+        J, tau_null = out["jacobian"].reshape(3, 10), out["null_space_force"]
+        M, h = nominal.dynamics(q, v)
+        Lambda = np.linalg.inv(J @ np.linalg.solve(M, J.T))
+        F = Lambda @ J @ np.linalg.solve(M, h)
+        vdot = np.linalg.solve(M, J.T @ F + tau_null - h)
+        ctx = nominal.plant.CreateDefaultContext()
+        nominal.plant.SetPositions(ctx, q)
+        R_WB = nominal.plant.GetBodyByName("bluerov2").EvalPoseInWorld(ctx).rotation().matrix()
+        aa = RotationMatrix(R_WD.T @ R_WB).ToAngleAxis()
+        e_att = aa.angle() * aa.axis()
+        e_joint = (q[7:] - q_nominal[7:] + math.pi) % (2 * math.pi) - math.pi
+        a_att = R_WD @ -(kp[:3] * e_att + kd[:3] * (R_WD.T @ v[:3]) + ki[:3] * integral[:3])
+        a_joint = -(kp[3:] * e_joint + kd[3:] * v[6:] + ki[3:] * integral[3:])
+        np.testing.assert_allclose(vdot[:3], a_att, atol=1e-9)
+        np.testing.assert_allclose(vdot[6:], a_joint, atol=1e-9)
+        np.testing.assert_allclose(J @ vdot, 0.0, atol=1e-9)  # the vehicle carries the tool
+
+
+def test_posture_integral_is_the_clipped_forward_euler_of_the_error(rov, rng):
+    nominal = NominalPlant(rov["add"], [], factor=1.0)
+    posture = Posture(nominal.plant, rov["q0"], [1] * 7, [1] * 7, [1] * 7, integral_limit=0.3)
+    block = PlantTaskModel(GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, TOOL), posture), period=0.02)
+    q, v = _random_state(rng, rov["q0"], spread=0.5)
+    start = rng.uniform(-0.3, 0.3, 7)
+    _, context = _block_outputs(block, q, v, start)
+    state = block.EvalUniquePeriodicDiscreteUpdate(context)
+    np.testing.assert_allclose(state.get_vector().CopyToVector(), np.clip(start + 0.02 * posture.errors(q), -0.3, 0.3), atol=1e-15)
+
+
+# ---------------------------------------------------------------- the planar model
+def test_plant_task_model_on_the_planar_plant_equals_the_planar_hand_path(rng):
+    """Paper scenario (factor 0.8, drag, added mass, joint friction): PlantTaskModel on the
+    planar URDF with planar_hydro_bodies gives NominalTaskModel's outputs to 1e-9, and the
+    same posture-integral update."""
+    s = load_scenario("paper")
+    c, ns, params = s.controller, s.controller.null_space, RigidBodyParams()
+    assert s.drag.enabled and s.added_mass.enabled and s.joint_friction.enabled and c.uncertainty == 0.8
+    hand = NominalTaskModel(
+        NominalModel.from_plant(params, s.drag, s.added_mass, s.joint_friction, c.uncertainty, c.uncertainty_factors),
+        [0.1, 0.7, -1.4], ns.kp, ns.kd, ns.ki, ns.integral_limit, s.control_period,
+    )
+    nominal = NominalPlant(add_planar_auvms, planar_hydro_bodies(s.drag, s.added_mass, params), factor=c.uncertainty,
+                           joint_friction=JointFrictionModel.from_config(["th1", "th2"], s.joint_friction))
+    posture = Posture(nominal.plant, [0.0, 0.0, 0.1, 0.7, -1.4], ns.kp, ns.kd, ns.ki, ns.integral_limit)
+    general = PlantTaskModel(GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, "end_effector", axes="xy"), posture),
+                             s.control_period)
+    for _ in range(8):
+        q, v = rng.uniform(-2, 2, 5), rng.uniform(-0.6, 0.6, 5)
+        integral = rng.uniform(-1, 1, 3)
+        a, ca = _block_outputs(hand, q, v, integral)
+        b, cb = _block_outputs(general, q, v, integral)
+        for name in a:
+            np.testing.assert_allclose(b[name], a[name], rtol=1e-9, atol=1e-9, err_msg=name)
+        sa = hand.EvalUniquePeriodicDiscreteUpdate(ca).get_vector().CopyToVector()
+        sb = general.EvalUniquePeriodicDiscreteUpdate(cb).get_vector().CopyToVector()
+        assert np.abs(sa - integral).max() > 1e-4  # the update did happen
+        np.testing.assert_allclose(sb, sa, atol=1e-12)
+
+
+# ---------------------------------------------------------------- the split
+def _split_outputs(system, tau_ct, J, null, q):
+    context = system.CreateDefaultContext()
+    for name, value in (("tau_ct", tau_ct), ("jacobian", J.reshape(-1)), ("null_space_force", null), ("q_measured", q)):
+        system.GetInputPort(name).FixValue(context, value)
+    return system.GetOutputPort("body_wrench_B").Eval(context), system.GetOutputPort("joint_torques").Eval(context)
+
+
+def test_split_body_wrench_and_joint_torques_give_the_generalized_force_in_drake(rov, rng):
+    """The body wrench, applied at Bo as a spatial force (what the thrusters deliver), and the
+    joint torques on the actuated joints make Drake's generalized force J' tau_ct + null
+    (plant.CalcGeneralizedForces)."""
+    plant = rov["plant"]
+    split = GeneralizedForceSplit(plant, 3)
+    body = plant.GetBodyByName("bluerov2")
+    ctx = plant.CreateDefaultContext()
+    for _ in range(5):
+        q, _ = _random_state(rng, rov["q0"], spread=1.0)
+        q_measured = q.copy()
+        q_measured[:4] *= 1.3  # an unnormalized measured quaternion
+        tau_ct, J, null = rng.normal(size=3), rng.normal(size=(3, 10)), rng.normal(size=10)
+        wrench, torques = _split_outputs(split, tau_ct, J, null, q_measured)
+        plant.SetPositions(ctx, q)
+        R_WB = body.EvalPoseInWorld(ctx).rotation()
+        forces = MultibodyForces(plant)
+        F_W = SpatialForce(R_WB.multiply(wrench[3:]), R_WB.multiply(wrench[:3]))  # [torque; force] in W
+        body.AddInForce(ctx, np.zeros(3), F_W, plant.world_frame(), forces)
+        generalized = forces.mutable_generalized_forces()
+        for i, a in enumerate(plant.GetJointActuatorIndices()):
+            generalized[plant.get_joint_actuator(a).joint().velocity_start()] += torques[i]
+        np.testing.assert_allclose(plant.CalcGeneralizedForces(ctx, forces), J.T @ tau_ct + null, atol=1e-12)
+
+
+def test_planar_split_equals_the_planar_redundancy_resolution(rng):
+    plant = NominalPlant(add_planar_auvms, []).plant
+    split = GeneralizedForceSplit(plant, 2)
+    assert split.planar
+    for _ in range(5):
+        q, tau_ct, J, null = rng.uniform(-3, 3, 5), rng.normal(size=2), rng.normal(size=(2, 5)), rng.normal(size=5)
+        wrench, torques = _split_outputs(split, tau_ct, J, null, q)
+        w_ref, t_ref = split_task_force(J.reshape(-1).tolist(), tau_ct.tolist(), null.tolist(), q[2])
+        np.testing.assert_allclose(wrench, w_ref, atol=1e-12)
+        np.testing.assert_allclose(torques, t_ref, atol=1e-12)
