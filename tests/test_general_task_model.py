@@ -348,3 +348,18 @@ def test_planar_split_equals_the_planar_redundancy_resolution(rng):
         w_ref, t_ref = split_task_force(J.reshape(-1).tolist(), tau_ct.tolist(), null.tolist(), q[2])
         np.testing.assert_allclose(wrench, w_ref, atol=1e-12)
         np.testing.assert_allclose(torques, t_ref, atol=1e-12)
+
+
+def test_scalar_attitude_error_equals_the_rotation_vector_of_R_WD_transpose_R_WB(rng):
+    from auvms_drake.control.posture import _level_attitude_error, quaternion_to_rotation
+
+    for angle in (0.0, 1e-9, 0.5, 2.5, math.pi - 1e-7):
+        for _ in range(4):
+            axis = rng.normal(size=3)
+            R_WB = RotationMatrix(AngleAxis(angle, axis / np.linalg.norm(axis))) @ RotationMatrix(AngleAxis(rng.uniform(-3, 3), [0, 0, 1.0]))
+            yaw = rng.uniform(-math.pi, math.pi)
+            R_WD = RotationMatrix(AngleAxis(yaw, [0, 0, 1.0])).matrix()
+            wxyz = 1.7 * R_WB.ToQuaternion().wxyz() * rng.choice([-1, 1])  # unnormalized, either sign
+            np.testing.assert_allclose(quaternion_to_rotation(wxyz), R_WB.matrix(), atol=1e-12)
+            e = _level_attitude_error(wxyz.tolist(), math.cos(yaw), math.sin(yaw))
+            np.testing.assert_allclose(e, rotation_vector(R_WD.T @ R_WB.matrix()), atol=1e-7)

@@ -86,6 +86,7 @@ class OperationalSpace:
             raise ValueError(f"a task needs 1 <= m <= n coordinates, got m = {m}, n = {n}")
         self.m, self.n = m, n
         self._rhs = np.zeros((n, m + 1), order="F")  # [J' h], Fortran order for LAPACK
+        self._eye = np.eye(m, order="F")
 
     def compute(self, M, h, J, Jdot_v, a0):
         m = self.m
@@ -94,9 +95,10 @@ class OperationalSpace:
         rhs[:, m] = h
         X = cholesky_solve(M, rhs)
         MinvJt, x_h = X[:, :m], X[:, m]
-        Lambda = np.linalg.inv(J @ MinvJt)
-        Lambda += Lambda.T
-        Lambda *= 0.5
+        # Lambda^-1 = J M^-1 J' is symmetric positive definite too: Cholesky again (np.linalg.inv
+        # costs ~20 us of Python-level checks on a 3 x 3).
+        Lambda = cholesky_solve(J @ MinvJt, self._eye)
+        Lambda = 0.5 * (Lambda + Lambda.T)
         Jx_h = J @ x_h
         eta = Lambda @ (Jx_h - Jdot_v)
         tau_null = M @ a0 + h - J.T @ (Lambda @ (J @ a0 + Jx_h))

@@ -67,6 +67,25 @@ def rotation_vector(R):
     return angle * axis
 
 
+def _level_attitude_error(wxyz, c, s):
+    """phi(R_WD' R_WB) with R_WD = Rz(yaw_0) (c, s its cos, sin), in plain float math: the
+    same as rotation_vector(R_WD.T @ quaternion_to_rotation(wxyz)) at a fifth of the cost
+    (numpy's per-call overhead on 3 x 3 arrays dominates)."""
+    w, x, y, z = wxyz
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w / n, x / n, y / n, z / n
+    # the quaternion of R_DB: q_DW * q_WB with q_DW = (cos(yaw/2), 0, 0, -sin(yaw/2))
+    ch, sh = math.sqrt(max(0.0, 0.5 * (1.0 + c))), math.copysign(math.sqrt(max(0.0, 0.5 * (1.0 - c))), s)
+    qw, qx, qy, qz = ch * w + sh * z, ch * x + sh * y, ch * y - sh * x, ch * z - sh * w
+    if qw < 0.0:  # the shorter way round: angle in [0, pi]
+        qw, qx, qy, qz = -qw, -qx, -qy, -qz
+    sin_half = math.sqrt(qx * qx + qy * qy + qz * qz)
+    if sin_half < 1e-12:
+        return 2.0 * qx, 2.0 * qy, 2.0 * qz
+    k = 2.0 * math.atan2(sin_half, qw) / sin_half
+    return k * qx, k * qy, k * qz
+
+
 class Posture:
     """Held coordinates and their PID; see the module docstring.
 
@@ -80,7 +99,7 @@ class Posture:
         if q_nominal.shape != (plant.num_positions(),):
             raise ValueError(f"q_nominal must have the plant's {plant.num_positions()} positions, got {q_nominal.size}")
         self.nv = plant.num_velocities()
-        self.attitudes = []  # (q start of the quaternion, v start of w_WB, R_WD)
+        self.attitudes = []  # (q start of the quaternion, v start of w_WB, R_WD, cos yaw_0, sin yaw_0)
         self.joints = []  # (q index, v index, q nominal)
         held, free, names = [], [], []
         floating = {int(plant.get_body(i).index()) for i in plant.GetFloatingBaseBodies()}
@@ -95,7 +114,7 @@ class Posture:
                 yaw = math.atan2(R_WB[1, 0], R_WB[0, 0])
                 c, s = math.cos(yaw), math.sin(yaw)
                 R_WD = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-                self.attitudes.append((qs, vs, R_WD))
+                self.attitudes.append((qs, vs, R_WD, c, s))
                 held.extend(range(vs, vs + 3))
                 free.extend(range(vs + 3, vs + 6))
                 names.extend(f"{joint.child_body().name()}_{a}" for a in ("roll", "pitch", "yaw"))
@@ -123,7 +142,7 @@ class Posture:
         self.integral_limit = float(integral_limit)
         # Where each group's errors sit in the held vector.
         slot = {int(v): i for i, v in enumerate(self.held)}
-        self._att_slots = [slot[vs] for _, vs, _ in self.attitudes]
+        self._att_slots = [slot[vs] for _, vs, *_ in self.attitudes]
         self._joint_slots = np.array([slot[vs] for _, vs, _ in self.joints], dtype=int)
         self._joint_q = np.array([qs for qs, _, _ in self.joints], dtype=int)
         self._joint_v = np.array([vs for _, vs, _ in self.joints], dtype=int)
@@ -133,10 +152,10 @@ class Posture:
         """(e, e') (k each) at q, v; see the module docstring."""
         k = self.size
         e, de = np.empty(k), np.empty(k)
-        for (qs, vs, R_WD), i in zip(self.attitudes, self._att_slots):
-            R_DB = R_WD.T @ quaternion_to_rotation(q[qs:qs + 4])
-            e[i:i + 3] = rotation_vector(R_DB)
-            de[i:i + 3] = R_WD.T @ v[vs:vs + 3]
+        for (qs, vs, _, c, s), i in zip(self.attitudes, self._att_slots):
+            e[i:i + 3] = _level_attitude_error(q[qs:qs + 4].tolist(), c, s)
+            wx, wy, wz = v[vs], v[vs + 1], v[vs + 2]
+            de[i:i + 3] = (c * wx + s * wy, -s * wx + c * wy, wz)  # R_WD' w_WB
         if self.joints:
             d = np.asarray(q)[self._joint_q] - self._joint_nominal
             e[self._joint_slots] = (d + math.pi) % (2 * math.pi) - math.pi
@@ -158,6 +177,7 @@ class Posture:
         a0 = np.zeros(self.nv) if out is None else out
         a0[self.held] = a_held
         a0[self.free] = 0.0
-        for (_, vs, R_WD), i in zip(self.attitudes, self._att_slots):
-            a0[vs:vs + 3] = R_WD @ a_held[i:i + 3]  # D -> W
+        for (_, vs, _, c, s), i in zip(self.attitudes, self._att_slots):
+            ax, ay, az = a_held[i], a_held[i + 1], a_held[i + 2]
+            a0[vs:vs + 3] = (c * ax - s * ay, s * ax + c * ay, az)  # R_WD a_D: D -> W
         return a0

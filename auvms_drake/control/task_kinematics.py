@@ -65,8 +65,9 @@ class EndEffectorTask:
     def evaluate(self, context, v):
         """(mu, mu', J, Jdot v) at the context's state (v its velocities); new arrays."""
         plant, F, W, p = self.plant, self.frame, self.world, self.p
-        X_WF = F.CalcPoseInWorld(context)
-        p_WP = X_WF.multiply(p)
+        X = F.CalcPoseInWorld(context).GetAsMatrix34()  # (RigidTransform.multiply has a slow Python wrapper)
+        R_WF = X[:, :3]
+        p_WP = R_WF @ p + X[:, 3]
         if not self.pose:
             a = self.axes
             J = plant.CalcJacobianTranslationalVelocity(context, _kV, F, p, W, W)[a]
@@ -76,6 +77,6 @@ class EndEffectorTask:
             J = plant.CalcJacobianSpatialVelocity(context, _kV, F, p, W, W)[_VW]
             bias = plant.CalcBiasSpatialAcceleration(context, _kV, F, p, W, W).get_coeffs()[_VW]
             R_WD = self.R_WD
-            phi = R_WD @ rotation_vector(R_WD.T @ X_WF.rotation().matrix())
+            phi = R_WD @ rotation_vector(R_WD.T @ R_WF)
             mu = np.concatenate((p_WP, phi))
         return mu, J @ v, J, bias
