@@ -18,8 +18,8 @@ which, with the task force J' F added, gives v' = a_0 + Jbar (F - eta - Lambda J
 When a_0 is chosen with J a_0 = 0 (the planar controller's choice, control/task_space.py)
 the bracket reduces to M a_0 + h - J' (Lambda J M^-1 h) and the motion is exactly a_0.
 
-Everything is one factorisation of M per sample (Cholesky: M is symmetric positive
-definite) applied to [J' h] at once; arrays are preallocated by `OperationalSpace` for a
+Everything is one factorisation of M per sample (an LU solve of M X = [J' h], both at
+once); arrays are preallocated by `OperationalSpace` for a
 fixed (m, n) so that a call allocates little (this runs at every 10 ms sample).
 """
 
@@ -27,21 +27,12 @@ from __future__ import annotations
 
 import numpy as np
 
-try:  # LAPACK's Cholesky factor-and-solve (dposv), ~3x faster than np.linalg.solve on 10 x 10;
-    # scipy is optional (not a dependency): without it np.linalg.solve does the same job.
-    from scipy.linalg import lapack as _lapack
-
-    _posv = _lapack.dposv
-except ImportError:  # pragma: no cover
-    _posv = None
-
 
 def cholesky_solve(M, B):
-    """X with M X = B for a symmetric positive definite M (B a matrix or a vector)."""
-    if _posv is not None:
-        _, X, info = _posv(M, B, lower=1)
-        if info == 0:
-            return X
+    """X with M X = B for a symmetric positive definite M (B a matrix or a vector).
+
+    NumPy's LU solve: scipy's Cholesky (dposv) is ~3x faster on 10 x 10 but is not a
+    dependency, and an optional import would make results depend on what is installed."""
     return np.linalg.solve(M, B)
 
 
