@@ -107,9 +107,12 @@ def test_disturbance_estimator_step_against_hand_values():
     context = _fix(block, inputs)
     np.testing.assert_allclose(block.GetOutputPort("tau_dis_hat").Eval(context), ups0 + Gamma * [0.1, 0.2])
     M = np.array([[3.0, 0.5], [0.5, 2.0]])
-    rhs = Gamma * (np.array([1.0, -2.0]) + ups0 + Gamma * [0.1, 0.2] - [0.3, 0.1]) + 0.5 * np.array([0.05, 0.01])
+    # eq. 22: Upsilon' = -Gamma M^-1 w - kappa M^-1 S, w = tau_ct + Upsilon + Gamma mu' - eta
+    # (Gamma M^-1, not M^-1 Gamma: they differ for these unequal per-axis gains)
+    w = np.array([1.0, -2.0]) + ups0 + Gamma * [0.1, 0.2] - [0.3, 0.1]
+    rate = Gamma * np.linalg.solve(M, w) + 0.5 * np.linalg.solve(M, [0.05, 0.01])
     updated = block.EvalUniquePeriodicDiscreteUpdate(context).get_vector().CopyToVector()
-    np.testing.assert_allclose(updated, ups0 - h * np.linalg.solve(M, rhs), atol=1e-14)
+    np.testing.assert_allclose(updated, ups0 - h * rate, atol=1e-14)
 
 
 def test_fuzzy_pid_output_and_integral_against_hand_values():

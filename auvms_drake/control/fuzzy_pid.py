@@ -5,12 +5,14 @@
     S_PID = K1 u_f + K2 I,   I[k+1] = clip(I[k] + h u_f, -I_max, I_max)
 
 K1 u_f is the position-type PD part, K2 I the integrated (velocity-type PI) part; the clip
-is the anti-windup. Sampled every h (DeclarePeriodicDiscreteUpdateEvent).
+is the anti-windup. Sampled every h (DeclarePeriodicDiscreteUpdateEvent). One fuzzy
+inference per axis, each with its own scaling factors: a task of m axes has
+m = len(Ke) = len(Kd) = len(K1) = len(K2) (the planar task m = 2).
 
-    input  mu_desired (6)   [mu_d, mu_d', mu_d'']
-    input  mu (2), mu_dot (2)
-    output S_PID (2)        (from the held integral and the current errors)
-    state  integral (2)     I, in s
+    input  mu_desired (3m)  [mu_d, mu_d', mu_d'']
+    input  mu (m), mu_dot (m)
+    output S_PID (m)        (from the held integral and the current errors)
+    state  integral (m)     I, in s
 """
 
 from __future__ import annotations
@@ -19,18 +21,21 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from auvms_drake.control.fuzzy import infer_scalar
-from auvms_drake.control.pid import clipped_integral_step
+from auvms_drake.control.pid import axis_count, clipped_integral_step
 from auvms_drake.scenario import FuzzyPIDConfig
 
 
 def fuzzy_output(cfg: FuzzyPIDConfig, d, mu, mu_dot):
-    """u_f = FLC(Ke e, Kd e') per axis, from float sequences (d = [mu_d, mu_d', ...])."""
-    return [infer_scalar(cfg.Ke[i] * (d[i] - mu[i]), cfg.Kd[i] * (d[2 + i] - mu_dot[i])) for i in range(2)]
+    """u_f = FLC(Ke e, Kd e') per axis, from float sequences (d = [mu_d, mu_d', ...]; m = len(mu))."""
+    m = len(mu)
+    Ke, Kd = cfg.Ke, cfg.Kd
+    return [infer_scalar(Ke[i] * (d[i] - mu[i]), Kd[i] * (d[m + i] - mu_dot[i])) for i in range(m)]
 
 
 def fuzzy_feedback(cfg: FuzzyPIDConfig, u, integral):
     """S_PID = K1 u_f + K2 I."""
-    return [cfg.K1[i] * u[i] + cfg.K2[i] * integral[i] for i in range(2)]
+    K1, K2 = cfg.K1, cfg.K2
+    return [K1[i] * u[i] + K2[i] * integral[i] for i in range(len(u))]
 
 
 def fuzzy_integral_update(cfg: FuzzyPIDConfig, h, integral, u):
@@ -41,20 +46,22 @@ def fuzzy_integral_update(cfg: FuzzyPIDConfig, h, integral, u):
 class FuzzyPID(LeafSystem):
     def __init__(self, cfg: FuzzyPIDConfig, period: float):
         super().__init__()
+        m = axis_count("fuzzy PID gains", Ke=cfg.Ke, Kd=cfg.Kd, K1=cfg.K1, K2=cfg.K2)
+        self.task_dimension = m
         self._cfg = cfg
         self._h = period
-        self._desired = self.DeclareVectorInputPort("mu_desired", 6)
-        self._mu = self.DeclareVectorInputPort("mu", 2)
-        self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
-        self._integral = self.DeclareDiscreteState(2)
+        self._desired = self.DeclareVectorInputPort("mu_desired", 3 * m)
+        self._mu = self.DeclareVectorInputPort("mu", m)
+        self._mu_dot = self.DeclareVectorInputPort("mu_dot", m)
+        self._integral = self.DeclareDiscreteState(m)
         # u_f is needed by the output and by the update at the same sample: compute once.
         self._u = self.DeclareCacheEntry(
             "fuzzy_output",
-            ValueProducer(allocate=lambda: AbstractValue.Make([0.0, 0.0]), calc=self._calc_fuzzy),
+            ValueProducer(allocate=lambda: AbstractValue.Make([0.0] * m), calc=self._calc_fuzzy),
             prerequisites_of_calc={self._desired.ticket(), self._mu.ticket(), self._mu_dot.ticket()},
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareVectorOutputPort("S_PID", 2, self._calc)
+        self.DeclareVectorOutputPort("S_PID", m, self._calc)
 
     def _calc_fuzzy(self, context, value):
         value.set_value(

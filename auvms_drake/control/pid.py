@@ -1,10 +1,13 @@
-"""Block `PIDFeedback`: chi_PID of eq. (44), the feedback of the two PID baselines.
+"""Block `PIDFeedback`: chi_PID of eq. (44), the feedback of the two PID baselines, per task axis.
 
     chi = KP e + KI z + KD e',   z[k+1] = clip(z[k] + h e, -z_max, z_max)
 
-    input  mu_desired (6), mu (2), mu_dot (2)
-    output chi (2)
-    state  integral (2)     z, the integrated position error, m s
+For a task of m axes (m = len(KP) = len(KI) = len(KD); the planar task has m = 2).
+
+    input  mu_desired (3m)   [mu_d, mu_d', mu_d'']
+    input  mu (m), mu_dot (m)
+    output chi (m)
+    state  integral (m)      z, the integrated position error, m s (rad s for angle axes)
 """
 
 from __future__ import annotations
@@ -15,13 +18,17 @@ from auvms_drake.scenario import PIDGains
 
 
 def task_errors(d, mu, mu_dot):
-    """(e, e') = (mu_d - mu, mu_d' - mu') as float lists."""
-    return [d[0] - mu[0], d[1] - mu[1]], [d[2] - mu_dot[0], d[3] - mu_dot[1]]
+    """(e, e') = (mu_d - mu, mu_d' - mu') as float lists; m = len(mu), d = [mu_d, mu_d', ...]."""
+    m = len(mu)
+    if m == 2:  # the planar sample: literal lists, no comprehension (the hot path)
+        return [d[0] - mu[0], d[1] - mu[1]], [d[2] - mu_dot[0], d[3] - mu_dot[1]]
+    return [d[i] - mu[i] for i in range(m)], [d[m + i] - mu_dot[i] for i in range(m)]
 
 
 def pid_feedback(g: PIDGains, e, de, z):
-    """chi = KP e + KI z + KD e'."""
-    return [g.KP[i] * e[i] + g.KI[i] * z[i] + g.KD[i] * de[i] for i in range(2)]
+    """chi = KP e + KI z + KD e', per axis."""
+    KP, KI, KD = g.KP, g.KI, g.KD
+    return [KP[i] * e[i] + KI[i] * z[i] + KD[i] * de[i] for i in range(len(e))]
 
 
 def clipped_integral_step(integral, h, rate, limit):
@@ -37,17 +44,30 @@ def pid_integral_update(g: PIDGains, h, z, e):
     return clipped_integral_step(z, h, e, g.integral_limit)
 
 
+def axis_count(what: str, **gains) -> int:
+    """The task dimension m given by per-axis gain lists, which must all have m >= 1 entries;
+    a ValueError naming the lists and their lengths otherwise."""
+    lengths = {name: len(value) for name, value in gains.items()}
+    sizes = set(lengths.values())
+    if len(sizes) != 1 or 0 in sizes:
+        listed = ", ".join(f"{name} ({n})" for name, n in lengths.items())
+        raise ValueError(f"{what}: {listed} need one value per task axis, the same number each")
+    return sizes.pop()
+
+
 class PIDFeedback(LeafSystem):
     def __init__(self, gains: PIDGains, period: float):
         super().__init__()
+        m = axis_count("PID gains", KP=gains.KP, KI=gains.KI, KD=gains.KD)
+        self.task_dimension = m
         self._g = gains
         self._h = period
-        self._desired = self.DeclareVectorInputPort("mu_desired", 6)
-        self._mu = self.DeclareVectorInputPort("mu", 2)
-        self._mu_dot = self.DeclareVectorInputPort("mu_dot", 2)
-        self._integral = self.DeclareDiscreteState(2)
+        self._desired = self.DeclareVectorInputPort("mu_desired", 3 * m)
+        self._mu = self.DeclareVectorInputPort("mu", m)
+        self._mu_dot = self.DeclareVectorInputPort("mu_dot", m)
+        self._integral = self.DeclareDiscreteState(m)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.DeclareVectorOutputPort("chi", 2, self._calc)
+        self.DeclareVectorOutputPort("chi", m, self._calc)
 
     def _errors(self, context):
         return task_errors(

@@ -191,6 +191,8 @@ class _Piece:
 class Trajectory:
     """mu_d(t), mu_d'(t), mu_d''(t) of a TrajectoryConfig; holds the last point after the end."""
 
+    dimension = 2  # task axes [x, y]: DesiredTrajectory's mu_desired has 3 x 2 entries
+
     def __init__(self, config: TrajectoryConfig):
         self.pieces = []
         point, t = np.asarray(config.start_W, dtype=float), 0.0

@@ -1,21 +1,25 @@
-"""Block `DesiredTrajectory`: mu_d(t) and its derivatives (trajectory.py).
+"""Block `DesiredTrajectory`: mu_d(t) and its derivatives (trajectory.py, trajectory3d.py).
 
-Python LeafSystem, a function of time only:
-    output mu_desired (6)   [x_d, y_d, x_d', y_d', x_d'', y_d''] in W: m, m/s, m/s^2
+Python LeafSystem, a function of time only. For a trajectory of m axes (its `dimension`:
+2 for the planar Trajectory, that of the path for Trajectory3D):
+    output mu_desired (3m)   [mu_d, mu_d', mu_d''] in W: m, m/s, m/s^2
+                             (planar: [x_d, y_d, x_d', y_d', x_d'', y_d''])
+
+`trajectory` is anything with `dimension` (m) and `floats(t)` (the 3m floats at time t).
 """
 
 from __future__ import annotations
 
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.control.trajectory import Trajectory
-
 
 class DesiredTrajectory(LeafSystem):
-    def __init__(self, trajectory: Trajectory):
+    def __init__(self, trajectory):
         super().__init__()
         self.trajectory = trajectory
-        self.DeclareVectorOutputPort("mu_desired", 6, self._calc, prerequisites_of_calc={self.time_ticket()})
+        m = int(trajectory.dimension)
+        self.task_dimension = m
+        self.DeclareVectorOutputPort("mu_desired", 3 * m, self._calc, prerequisites_of_calc={self.time_ticket()})
 
     def _calc(self, context, output):
         output.SetFromVector(self.trajectory.floats(context.get_time()))

@@ -1,0 +1,282 @@
+"""Desired task-point paths in 3-D (or any dimension): holds, smooth steps, arcs and helices.
+
+Pure Python/NumPy, no Drake. A path is a start point and a list of `PathSegment`s, each
+lasting `duration` seconds and starting where the previous one ended:
+
+- "hold": stay put.
+- "step": go to `to` along the straight line.
+- "arc": turn by `angle_deg` about the axis through `center` along `normal` (right-handed:
+  positive is counter-clockwise seen from the tip of `normal`). The circle is the one the
+  segment's start point lies on: its centre is the foot of the start point on the axis, its
+  radius the start point's distance from the axis. With `rise` != 0 the point moves `rise`
+  metres along the unit normal at the same time, in step with the angle: a helix (a depth
+  change while turning, for `normal` = [0, 0, 1] and `rise` < 0 in Drake's z-up world).
+
+Every segment moves with a time law s(tau), tau = (t - t_start) / duration in [0, 1]: the
+fraction of the way (steps) or of the angle and rise (arcs). `time_law`:
+
+- "quintic" (default): s = 10 tau^3 - 15 tau^4 + 6 tau^5, zero velocity AND acceleration
+  at both ends, so position, velocity and acceleration are continuous across joints;
+- "cubic": the planar path's smooth step 3 tau^2 - 2 tau^3 (trajectory.smooth_step): zero
+  velocity at the ends, but the acceleration jumps by 6 d / T^2 there;
+- "linear": constant rate, as the paper's arcs at 3 deg/s; the velocity jumps at the ends.
+
+Points (`to`, `center`) are offsets from the path's start point: `Trajectory3DConfig.start_W`
+if given, else the point the builder passes (for the vehicle3d study: the tool's initial
+position p_WT(0)), so one path description fits any start. Frames: W (Drake's world, z up),
+metres. Any dimension m >= 1 for holds and steps; arcs need m = 3 (or m = 2, where `normal`
+must be [0, 0, +-1] and `rise` 0).
+
+The config is a dataclass tree of plain floats, lists and strings, loadable by pydrake's
+yaml_load_typed (e.g. `{kind: arc, center: [0.6, 0.3, 0.0], normal: [0, 0, 1],
+angle_deg: 90, duration: 10}`). `bluerov2_segments()` is the default for the BlueROV2 Heavy
++ arm study (60 s, tool speed <= 0.17 m/s, acceleration <= 0.04 m/s^2).
+"""
+
+
+import bisect
+import dataclasses as dc
+import math
+import typing
+
+import numpy as np
+
+KINDS = ("hold", "step", "arc")
+TIME_LAWS = ("quintic", "cubic", "linear")
+
+
+@dc.dataclass
+class PathSegment:
+    """One piece of a path (module docstring). Fields a kind does not use are ignored:
+    hold: duration; step: to, duration, time_law; arc: center, normal, angle_deg, rise,
+    duration, time_law."""
+
+    kind: str = "hold"
+    duration: float = 1.0
+    to: typing.List[float] = dc.field(default_factory=list)
+    center: typing.List[float] = dc.field(default_factory=list)
+    normal: typing.List[float] = dc.field(default_factory=lambda: [0.0, 0.0, 1.0])
+    angle_deg: float = 90.0
+    rise: float = 0.0
+    time_law: str = "quintic"
+
+
+def bluerov2_segments():
+    """The default path of the BlueROV2 Heavy + arm study, as offsets from the tool's
+    initial point (m, W, z up), 60 s: a 2 s hold; a 0.6 m step in x; a quarter arc turning
+    left (0.3 m radius, level); a quarter arc turning right while descending 0.3 m (a
+    helix); a 1.2 m step back in x at the new depth; a step up and back to the start.
+
+    Peak tool speeds (quintic: 1.875 x distance / duration) 0.11, 0.09, 0.09, 0.16, 0.10 m/s,
+    peak accelerations (5.77 x distance / duration^2) <= 0.04 m/s^2: well inside what the
+    vehicle (~1 m/s) can follow; the study's 0.2 m/s limit is kept with margin."""
+    up = [0.0, 0.0, 1.0]
+    return [
+        PathSegment("hold", 2.0),
+        PathSegment("step", 10.0, to=[0.6, 0.0, 0.0]),
+        PathSegment("arc", 10.0, center=[0.6, 0.3, 0.0], normal=up, angle_deg=90.0),
+        PathSegment("arc", 12.0, center=[1.2, 0.3, 0.0], normal=up, angle_deg=-90.0, rise=-0.3),
+        PathSegment("step", 14.0, to=[0.0, 0.6, -0.3]),
+        PathSegment("step", 12.0, to=[0.0, 0.0, 0.0]),
+    ]
+
+
+@dc.dataclass
+class Trajectory3DConfig:
+    """A task-point path: its start and segments (default: the BlueROV2 study's).
+
+    start_W: the start point in W (m); empty: the point given to Trajectory3D (the tool's
+    initial position, for the vehicle3d study). Segment points are offsets from it."""
+
+    start_W: typing.List[float] = dc.field(default_factory=list)
+    segments: typing.List[PathSegment] = dc.field(default_factory=bluerov2_segments)
+
+
+# ---------------------------------------------------------------- time laws
+def quintic(tau: float):
+    """s, s', s'' of 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1] (derivatives in tau)."""
+    t2 = tau * tau
+    return t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau)), 30.0 * t2 * (1.0 + tau * (-2.0 + tau)), 60.0 * tau * (1.0 + tau * (-3.0 + 2.0 * tau))
+
+
+def cubic(tau: float):
+    """s, s', s'' of 3 tau^2 - 2 tau^3 (the planar trajectory.smooth_step)."""
+    return 3.0 * tau * tau - 2.0 * tau**3, 6.0 * tau - 6.0 * tau * tau, 6.0 - 12.0 * tau
+
+
+def linear(tau: float):
+    return tau, 1.0, 0.0
+
+
+_LAWS = {"quintic": quintic, "cubic": cubic, "linear": linear}
+
+
+# ---------------------------------------------------------------- checks
+def check_trajectory3d(config: Trajectory3DConfig, dimension: int, key: str = "trajectory"):
+    """Raises ValueError naming the first key (under `key`) whose value cannot make a path
+    of `dimension` axes starting at a point of that size."""
+    if config.start_W and len(config.start_W) != dimension:
+        raise ValueError(f"{key}.start_W = {config.start_W}: expected {dimension} values")
+    for i, seg in enumerate(config.segments):
+        k = f"{key}.segments[{i}]"
+        if seg.kind not in KINDS:
+            raise ValueError(f"{k}.kind = {seg.kind!r}: use one of {', '.join(KINDS)}")
+        if not (math.isfinite(seg.duration) and seg.duration > 0.0):
+            raise ValueError(f"{k}.duration = {seg.duration}: must be a finite number > 0")
+        if seg.kind != "hold" and seg.time_law not in TIME_LAWS:
+            raise ValueError(f"{k}.time_law = {seg.time_law!r}: use one of {', '.join(TIME_LAWS)}")
+        if seg.kind == "step":
+            if len(seg.to) != dimension or not all(math.isfinite(x) for x in seg.to):
+                raise ValueError(f"{k}.to = {seg.to}: expected {dimension} finite values")
+        elif seg.kind == "arc":
+            if dimension not in (2, 3):
+                raise ValueError(f"{k}.kind = 'arc': arcs need a 2-D or 3-D path, this one has {dimension} axes")
+            if len(seg.center) != dimension or not all(math.isfinite(x) for x in seg.center):
+                raise ValueError(f"{k}.center = {seg.center}: expected {dimension} finite values")
+            if len(seg.normal) != 3 or not all(math.isfinite(x) for x in seg.normal) or math.hypot(*seg.normal) == 0.0:
+                raise ValueError(f"{k}.normal = {seg.normal}: expected 3 finite values, not all zero")
+            if dimension == 2 and (seg.normal[0] != 0.0 or seg.normal[1] != 0.0 or seg.rise != 0.0):
+                raise ValueError(f"{k}: a 2-D arc turns in the plane: normal [0, 0, +-1] and rise 0 (got {seg.normal}, {seg.rise})")
+            if not (math.isfinite(seg.angle_deg) and math.isfinite(seg.rise)):
+                raise ValueError(f"{k}: angle_deg = {seg.angle_deg}, rise = {seg.rise}: must be finite")
+
+
+# ---------------------------------------------------------------- evaluation
+class _Piece:
+    """One segment bound to its start point and start time; evaluates in plain floats
+    (the controller calls it at every sample)."""
+
+    def __init__(self, seg: PathSegment, start, origin, t0: float, key: str):
+        self.t0 = t0
+        self.T = float(seg.duration)
+        self.kind = seg.kind
+        self.law = _LAWS.get(seg.time_law, quintic)
+        start = np.asarray(start, dtype=float)
+        m = len(start)
+        self.m = m
+        self.start = tuple(float(x) for x in start)
+        if seg.kind == "step":
+            end = np.asarray(origin, dtype=float) + np.asarray(seg.to, dtype=float)
+            self.delta = tuple(float(x) for x in end - start)
+            self.end = end
+        elif seg.kind == "arc":
+            n = np.asarray(seg.normal, dtype=float)
+            n = n / np.linalg.norm(n)
+            centre = np.asarray(origin, dtype=float) + np.asarray(seg.center, dtype=float)
+            if m == 2:
+                offset = start - centre
+                self.radius = float(np.hypot(*offset))
+                if self.radius < 1e-9:
+                    raise ValueError(f"{key}.center = {seg.center}: the arc starts at its centre (radius 0)")
+                u = offset / self.radius
+                w = np.array([-u[1], u[0]]) * math.copysign(1.0, n[2])
+                axis_point, n_m = centre, np.zeros(2)
+            else:
+                # The circle through the start point about the axis (centre, n).
+                axis_point = centre + float((start - centre) @ n) * n
+                offset = start - axis_point
+                self.radius = float(np.linalg.norm(offset))
+                if self.radius < 1e-9:
+                    raise ValueError(f"{key}.center = {seg.center}: the arc starts on its axis (radius 0)")
+                u = offset / self.radius
+                w = np.cross(n, u)
+                n_m = n
+            self.sweep = math.radians(seg.angle_deg)
+            self.rise = float(seg.rise)
+            self.axis_point = tuple(float(x) for x in axis_point)
+            self.u, self.w, self.n = (tuple(float(x) for x in v) for v in (u, w, n_m))
+            a = self.sweep
+            self.end = axis_point + self.radius * (math.cos(a) * u + math.sin(a) * w) + self.rise * n_m
+        else:
+            self.end = start
+
+    def evaluate(self, t: float):
+        """[p (m), p' (m), p'' (m)] at absolute time t within this piece, plain floats."""
+        T = self.T
+        s = min(max(t - self.t0, 0.0), T)
+        m = self.m
+        if self.kind == "step":
+            f, df, ddf = self.law(s / T)
+            k1, k2 = df / T, ddf / (T * T)
+            d = self.delta
+            return [x + f * dx for x, dx in zip(self.start, d)] + [k1 * dx for dx in d] + [k2 * dx for dx in d]
+        if self.kind == "arc":
+            f, df, ddf = self.law(s / T)
+            sweep, rise = self.sweep, self.rise
+            ang, w, al = sweep * f, sweep * df / T, sweep * ddf / (T * T)
+            h, dh, ddh = rise * f, rise * df / T, rise * ddf / (T * T)
+            c, sn = math.cos(ang), math.sin(ang)
+            r = self.radius
+            # p = a + r e_r + h n, p' = r w e_t + h' n, p'' = r al e_t - r w^2 e_r + h'' n,
+            # with e_r = c u + s v, e_t = -s u + c v
+            rc, rs = r * c, r * sn
+            vt = r * w
+            at, ar = r * al, r * w * w
+            U, V, N, A = self.u, self.w, self.n, self.axis_point
+            pos = [A[i] + rc * U[i] + rs * V[i] + h * N[i] for i in range(m)]
+            vel = [vt * (c * V[i] - sn * U[i]) + dh * N[i] for i in range(m)]
+            acc = [at * (c * V[i] - sn * U[i]) - ar * (c * U[i] + sn * V[i]) + ddh * N[i] for i in range(m)]
+            return pos + vel + acc
+        return list(self.start) + [0.0] * (2 * m)
+
+
+class Trajectory3D:
+    """mu_d(t), mu_d'(t), mu_d''(t) of a Trajectory3DConfig; holds the last point after the
+    end (and the start point before 0). `dimension` axes; `floats(t)` gives the 3m floats
+    [p, p', p''] that DesiredTrajectory outputs.
+
+    initial_point_W: the start point when config.start_W is empty (the tool's initial
+    position). Raises ValueError naming the bad key (under `key`)."""
+
+    def __init__(self, config: Trajectory3DConfig, initial_point_W=None, key: str = "trajectory"):
+        start = config.start_W if config.start_W else initial_point_W
+        if start is None or len(start) == 0:
+            raise ValueError(f"{key}.start_W is empty and no initial point was given")
+        start = np.asarray(start, dtype=float)
+        if start.ndim != 1 or not np.all(np.isfinite(start)):
+            raise ValueError(f"{key}: start point {start.tolist()}: expected finite values")
+        self.dimension = len(start)
+        check_trajectory3d(config, self.dimension, key)
+        self.start = start
+        self.pieces = []
+        point, t = start, 0.0
+        for i, seg in enumerate(config.segments):
+            piece = _Piece(seg, point, start, t, f"{key}.segments[{i}]")
+            self.pieces.append(piece)
+            point, t = piece.end, t + piece.T
+        self.end_point = np.asarray(point, dtype=float)
+        self.end_time = t
+        self.starts = [p.t0 for p in self.pieces]
+        m = self.dimension
+        self._rest_start = [float(x) for x in start] + [0.0] * (2 * m)
+        self._rest_end = [float(x) for x in self.end_point] + [0.0] * (2 * m)
+
+    @property
+    def joints(self):
+        """The times (s) where one segment ends and the next begins."""
+        return self.starts[1:]
+
+    def floats(self, t: float):
+        """[p (m), p' (m), p'' (m)] at time t (s), as plain floats."""
+        if not self.pieces or t < 0.0:
+            return list(self._rest_start)
+        if t >= self.end_time:
+            return list(self._rest_end)
+        return self.pieces[bisect.bisect_right(self.starts, t) - 1].evaluate(t)
+
+    def __call__(self, t: float):
+        """(position, velocity, acceleration), each an m-vector, at time t (s)."""
+        d = self.floats(t)
+        m = self.dimension
+        return np.array(d[0:m]), np.array(d[m:2 * m]), np.array(d[2 * m:3 * m])
+
+    def sample(self, times):
+        """Arrays (N x m) of position, velocity and acceleration at the given times."""
+        out = [self(float(t)) for t in times]
+        return tuple(np.array([o[k] for o in out]) for k in range(3))
+
+
+__all__ = [
+    "PathSegment", "Trajectory3DConfig", "Trajectory3D", "bluerov2_segments", "check_trajectory3d", "quintic",
+    "cubic", "linear", "KINDS", "TIME_LAWS",
+]
