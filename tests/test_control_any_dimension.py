@@ -3,7 +3,6 @@ against per-axis computations written here, and the estimator's learning rate in
 
 import numpy as np
 import pytest
-import scipy.linalg
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
@@ -197,10 +196,16 @@ def test_estimator_learns_a_constant_3d_force_at_the_rate_its_gain_predicts():
     times, est = _estimator_on_nominal_task_dynamics(h, 0.0, [0.3, -0.4, 0.2], 6.0, 0.25)
     e0 = F - est[0]
     A = np.diag(GAMMA) @ np.linalg.inv(LAMBDA)
+    # expm(-A t) by eigen-decomposition: A = Gamma^1/2 (Gamma^1/2 Lambda^-1 Gamma^1/2) Gamma^-1/2
+    # is similar to a symmetric positive definite matrix, so real, positive, distinct rates.
+    rates, V = np.linalg.eig(A)
+    assert np.all(np.isreal(rates)) and np.all(rates.real > 0)
+    rates, V = rates.real, V.real
+    V_inv = np.linalg.inv(V)
     for t, value in zip(times, est):
         k = int(round(t / h))
         np.testing.assert_allclose(F - value, np.linalg.matrix_power(np.eye(3) - h * A, k) @ e0, rtol=0, atol=1e-9)
-        np.testing.assert_allclose(F - value, scipy.linalg.expm(-A * t) @ e0, rtol=0, atol=2e-3 * np.linalg.norm(e0))
+        np.testing.assert_allclose(F - value, V @ (np.exp(-rates * t) * (V_inv @ e0)), rtol=0, atol=2e-3 * np.linalg.norm(e0))
     # It really learned the force (slowest rate ~0.3/s: about exp(-1.8) left after 6 s).
     assert np.linalg.norm(F - est[-1]) < 0.25 * np.linalg.norm(e0)
 
