@@ -13,8 +13,9 @@
         batch options: [--scenario ...] [--set ...] [--duration S] [--seed N]
                        [--workers N] [--scheduler ADDRESS] [--resume] [--retry-failed] [--quiet]
 
-A 3-D scenario (`kind: vehicle3d`, e.g. the built-in bluerov2_heavy_alpha) runs open loop:
-run (its --controller defaults to none), diagram, scenario show/list; docs/vehicles.md.
+A 3-D scenario (`kind: vehicle3d`, e.g. the built-in bluerov2_heavy_alpha) runs with every
+command: run (its --controller defaults to none, the open-loop commands; a law closes the loop
+on the tool point), table2, sweep, montecarlo, diagram; docs/vehicles.md.
 
 Bad input exits with status 2 and one line naming the key and value; a diverging run exits
 with status 1 and names the time; nothing is written unless the run completes.
@@ -39,18 +40,13 @@ from auvms_drake.scenario_io import (
 CONTROLLERS = WITH_OPEN_LOOP  # --controller's choices: the three laws and none
 
 
-def _resolved_scenario(args, planar_only: str = ""):
-    """The scenario with the command line's overrides; `planar_only` names a command that
-    runs the planar controllers only (a 3-D scenario is refused there in one line)."""
+def _resolved_scenario(args):
+    """The scenario with the command line's overrides."""
     scenario = load_scenario(args.scenario)
-    if planar_only and scenario_kind(scenario) != "planar":
-        raise ScenarioError(
-            f"auvms {planar_only} runs the planar AUVMS's controllers; scenario '{args.scenario}' is {scenario_kind(scenario)} "
-            "(3-D runs are open loop for now: auvms run --scenario ... --controller none)"
-        )
     overrides = list(args.set or [])
-    if getattr(args, "implementation", None) is not None:
-        # First, so that an explicit --set controller.implementation=... still wins.
+    if getattr(args, "implementation", None) is not None and scenario_kind(scenario) == "planar":
+        # First, so that an explicit --set controller.implementation=... still wins. (A 3-D
+        # scenario's controller has one implementation, the blocks.)
         overrides.insert(0, f"controller.implementation={args.implementation}")
     if getattr(args, "duration", None) is not None:
         overrides.append(f"duration={args.duration!r}")
@@ -100,16 +96,13 @@ def cmd_run(args) -> int:
 
 
 def _check_vehicle_controller(args, scenario):
-    if args.controller not in (None, "none"):
-        raise ScenarioError(
-            f"--controller {args.controller}: scenario '{scenario.name}' is a 3-D vehicle ({scenario.kind}), which runs "
-            "open loop only for now (--controller none); the 3-D controllers are not written yet"
-        )
-    args.controller = "none"
+    # A 3-D scenario runs open loop unless a law is named (its open_loop branch is the default).
+    if args.controller is None:
+        args.controller = "none"
 
 
 def _run_vehicle(args, scenario) -> int:
-    """`auvms run` of a 3-D vehicle scenario: open loop, the outputs of run_3d.py."""
+    """`auvms run` of a 3-D vehicle scenario (open loop or a law): the outputs of run_3d.py."""
     from auvms_drake.report.outputs import atomic_directory, check_replaceable
     from auvms_drake.run_3d import simulate_vehicle_run, write_vehicle_run
 
@@ -118,17 +111,19 @@ def _run_vehicle(args, scenario) -> int:
         raise ScenarioError("--meshcat: no live view of a 3-D scenario yet; recording.html in --out replays the run")
     check_replaceable(args.out)  # before the run, not after it
     try:
-        sim, series, metrics = simulate_vehicle_run(scenario, realtime_rate=args.realtime_rate or 0.0)
+        sim, series, metrics = simulate_vehicle_run(scenario, args.controller, realtime_rate=args.realtime_rate or 0.0)
     except KeyboardInterrupt:
         print("auvms: interrupted; nothing written", file=sys.stderr)
         return 130
     with atomic_directory(args.out, kind="run") as tmp:
         write_vehicle_run(tmp, scenario, sim, series, metrics, record=not args.no_recording)
     end = metrics["vehicle_end_W"]
+    where = f"vehicle at ({end[0]:.2f}, {end[1]:.2f}, {end[2]:.2f}) m"
+    if "tracking" in metrics:
+        where = "max error " + ", ".join(f"{a} {1000 * m['max_error']:.2f} mm" for a, m in metrics["tracking"].items())
     print(
-        f"none: simulated {scenario.duration:g} s of {scenario.name} (3-D) in {metrics['wall_time_s']:.2f} s "
-        f"({metrics['realtime_factor']:.0f}x real time); vehicle at ({end[0]:.2f}, {end[1]:.2f}, {end[2]:.2f}) m; "
-        f"outputs in {args.out}"
+        f"{args.controller}: simulated {scenario.duration:g} s of {scenario.name} (3-D) in {metrics['wall_time_s']:.2f} s "
+        f"({metrics['realtime_factor']:.0f}x real time); {where}; outputs in {args.out}"
     )
     return 0
 
@@ -149,8 +144,10 @@ def cmd_table2(args) -> int:
     from auvms_drake.report.outputs import check_replaceable
     from auvms_drake.runner import table2
 
-    scenario = _resolved_scenario(args, planar_only="table2")
+    scenario = _resolved_scenario(args)
     check_replaceable(args.out)  # before the three runs, not after them
+    if scenario_kind(scenario) == "vehicle3d":
+        return _table2_vehicle(args, scenario)
     results = table2(scenario, args.out)
     for name, axes in results.items():
         print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
@@ -162,6 +159,17 @@ def cmd_table2(args) -> int:
         print(f"  {line}")
     print(f"  with controller.Gamma = {list(scenario.controller.Gamma)} kg/s; the ranking hinges on it: {ANALYSIS}")
     print(f"table in {args.out}/table2.md")
+    return 0
+
+
+def _table2_vehicle(args, scenario) -> int:
+    """`auvms table2` on a 3-D scenario: the three laws, their errors per axis and ranking."""
+    from auvms_drake.run_3d import vehicle_table2
+
+    results = vehicle_table2(scenario, args.out)
+    for name, axes in results.items():
+        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
+    print(f"table in {args.out}/table2.md (no paper numbers exist for a 3-D vehicle)")
     return 0
 
 
@@ -187,7 +195,7 @@ def cmd_diagram(args) -> int:
         from auvms_drake.vehicle.simulation import build_vehicle_simulation
 
         _check_vehicle_controller(args, scenario)
-        sim = build_vehicle_simulation(scenario)
+        sim = build_vehicle_simulation(scenario, controller=args.controller)
     else:
         sim = build_simulation(scenario, controller=args.controller or "proposed")
     out = pathlib.Path(args.out)
@@ -241,7 +249,7 @@ def _run_batch(args, scenario, specs, kind):
 def cmd_sweep(args) -> int:
     from auvms_drake.studies.sweep import PRESETS, parse_param, preset_controllers, sweep_specs, write_summary
 
-    scenario = _resolved_scenario(args, planar_only="sweep")
+    scenario = _resolved_scenario(args)
     params = (PRESETS[args.preset] if args.preset else []) + list(args.param or [])
     controllers = _controllers(args.controllers, preset_controllers(args.preset) if args.preset else ("proposed",))
     specs = sweep_specs(scenario, params, controllers)
@@ -254,7 +262,7 @@ def cmd_sweep(args) -> int:
 def cmd_montecarlo(args) -> int:
     from auvms_drake.studies.montecarlo import montecarlo_specs, recorded_batch, write_summary
 
-    scenario = _resolved_scenario(args, planar_only="montecarlo")
+    scenario = _resolved_scenario(args)
     runs, default_controllers = args.runs, LAWS
     recorded = recorded_batch(args.out) if args.resume else None
     if recorded is not None:  # --resume continues the batch as it is unless told to extend it

@@ -10,7 +10,7 @@ from auvms_drake.control.controller_names import TABLE_ORDER
 from auvms_drake.report.disturbance_reconstruction import model_for, reconstruct
 from auvms_drake.report.outputs import atomic_directory, write_json, write_timeseries
 from auvms_drake.scenario import Scenario
-from auvms_drake.scenario_io import dump_scenario
+from auvms_drake.scenario_io import dump_scenario, scenario_kind
 from auvms_drake.simulate import advance, build_simulation, metric_units, open_loop_metrics, timeseries, tracking_metrics
 
 # Table 2 of the paper (m), keyed like `--controller`.
@@ -22,11 +22,15 @@ PAPER_TABLE2 = {
 
 
 def simulate_run(scenario: Scenario, controller: str, live=None, realtime_rate: float = 0.0):
-    """(simulation, series, metrics) for one scenario and controller.
+    """(simulation, series, metrics) for one scenario (planar or vehicle3d) and controller.
 
     live: a visualization.LiveView drawn while it runs; realtime_rate: pace the run at
     this multiple of real time (0: as fast as possible). Neither changes the numbers.
     """
+    if scenario_kind(scenario) == "vehicle3d":  # a 3-D vehicle: run_3d.py (no live view yet)
+        from auvms_drake.run_3d import simulate_vehicle_run
+
+        return simulate_vehicle_run(scenario, controller, realtime_rate)
     sim = build_simulation(scenario, controller=controller, watch=live)
     sim.simulator.set_target_realtime_rate(realtime_rate)
     wall = advance(sim, scenario.duration)

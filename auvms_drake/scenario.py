@@ -319,6 +319,11 @@ class ControllerConfig:
     estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
     null_space: NullSpaceConfig = dc.field(default_factory=NullSpaceConfig)
     trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
+    # "planar": the task model and redundancy resolution written out for this model
+    # (planar/task_model.py, control/redundancy.py; the fast path). "general": the blocks
+    # that serve any AUVMS (control/plant_task_model.py, control/force_split.py: a nominal
+    # MultibodyPlant's mass matrix, Jacobians and bias terms), tested equal; 2.6x slower.
+    task_model: str = "planar"
     # "blocks": one LeafSystem per block of Fig. 6, drawn by name in the diagram graph.
     # "fused": the same functions in one LeafSystem (fused_controller.py), bit-identical
     # outputs, about twice as fast per run: for batches.

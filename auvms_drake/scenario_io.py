@@ -106,18 +106,20 @@ def _broadcast(path: str, item_tp, value, sizes=None) -> list:
     return [value] * size
 
 
-def broadcast_value(key: str, value):
-    """`value` as `--set`/a YAML file would load it for `key`: a number given to a
-    fixed-size list of numbers becomes that list (see `_broadcast`); anything else as is."""
+def broadcast_value(key: str, value, schema=Scenario):
+    """`value` as `--set`/a YAML file would load it for `key` of `schema` (the planar
+    Scenario or a VehicleScenario): a number given to a fixed-size list of numbers becomes
+    that list (see `_broadcast`); anything else as is."""
     is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if key in _SIZES and is_number and _item_type(key) in (float, int):
-        return [value] * _SIZES[key]
+    sizes = _sizes_for(schema)
+    if key in sizes and is_number and _item_type(key, schema) in (float, int):
+        return [value] * sizes[key]
     return value  # loaded as given: a wrong one gets the same message as from --set
 
 
-def _item_type(key: str):
+def _item_type(key: str, schema=None):
     """The entry type of the list-valued scenario key `key` (None if it is not one)."""
-    tp = Scenario
+    tp = Scenario if schema is None else schema
     for part in key.split("."):
         options = _union_options(tp) or (tp,)
         tp = next((_fields(o)[part] for o in options if _is_struct(o) and part in _fields(o)), None)
@@ -402,6 +404,20 @@ def validate(scenario: Scenario) -> None:
     if scenario.controller.implementation not in ("blocks", "fused"):
         raise ScenarioError(
             f"scenario key 'controller.implementation' = '{scenario.controller.implementation}': use 'blocks' or 'fused'"
+        )
+    if scenario.controller.task_model not in ("planar", "general"):
+        raise ScenarioError(
+            f"scenario key 'controller.task_model' = '{scenario.controller.task_model}': use 'planar' or 'general'"
+        )
+    if scenario.controller.task_model == "general" and scenario.controller.implementation == "fused":
+        raise ScenarioError(
+            "scenario key 'controller.task_model' = 'general': the fused controller is the planar fast path; "
+            "use controller.implementation = blocks with it"
+        )
+    if scenario.controller.task_model == "general" and scenario.controller.uncertainty_factors:
+        raise ScenarioError(
+            "scenario key 'controller.uncertainty_factors': the general task model takes one factor "
+            "(controller.uncertainty), not the planar model's per-parameter factors"
         )
     if scenario.water.implementation not in WATER_IMPLEMENTATIONS:
         raise ScenarioError(

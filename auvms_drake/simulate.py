@@ -19,6 +19,7 @@ from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 from auvms_drake.planar import kinematics
 from auvms_drake.control.controllers import holds_its_outputs, make_controller
 from auvms_drake.diagram import add_auvms, add_loggers, add_open_loop_commands
+from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.planar.plant import initial_configuration
 from auvms_drake.scenario import Scenario
 
@@ -197,11 +198,6 @@ def timeseries(sim: BuiltSimulation) -> dict[str, np.ndarray]:
         series["ee_desired"] = sim.control.trajectory.sample(t)[0]
     n = min(len(v) for v in series.values())  # sinks of one period share sample times
     return {k: v[:n] for k, v in series.items()}
-
-
-# Names of the task axes, in order: the planar task is (x, y), the 3-D point task (x, y, z),
-# the pose task adds the orientation error's components (rx, ry, rz).
-TASK_AXES = ("x", "y", "z", "rx", "ry", "rz")
 
 
 def tracking_metrics(series, after: float = 0.0) -> dict:

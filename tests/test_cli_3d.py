@@ -268,7 +268,9 @@ def test_constant_surge_force_reaches_the_terminal_speed_of_the_damping_law(tmp_
     ("kind: vehicle3d\nwater: {bodies: [{body: nope, volume: 0.01}]}\n", [], "water.bodies[0].body"),
     ("kind: vehicle3d\nmodel: {tool_frame: gripper}\n", [], "model.tool_frame"),
     ("kind: vehicle4d\n", [], "kind"),
-    ("kind: vehicle3d\n", ["--controller", "proposed"], "--controller proposed"),
+    ("kind: vehicle3d\ncontroller: {Gamma: [1, 2]}\n", ["--controller", "proposed"], "controller.Gamma"),
+    ("kind: vehicle3d\ncontroller: {trajectory: {segments: [{kind: spiral}]}}\n", ["--controller", "proposed"],
+     "controller.trajectory.segments[0]"),
     ("kind: vehicle3d\n", ["--set", "sensors.time_constant_q=-1"], "sensors.time_constant_q"),
 ])
 def test_bad_input_is_one_line_with_status_2_and_writes_nothing(tmp_path, capsys, yaml_text, args, key):
@@ -281,11 +283,13 @@ def test_bad_input_is_one_line_with_status_2_and_writes_nothing(tmp_path, capsys
     assert not out.exists()
 
 
-def test_planar_only_commands_refuse_a_3d_scenario_in_one_line(tmp_path, capsys):
-    for command in (["table2"], ["sweep", "--param", "seed=1,2"], ["montecarlo", "--runs", "1"]):
+def test_study_commands_refuse_a_planar_only_setting_on_a_3d_scenario_in_one_line(tmp_path, capsys):
+    # table2, sweep and montecarlo run on a 3-D scenario (tests/test_vehicle_closed_loop.py);
+    # a planar key named for one is refused before anything runs or is written.
+    for command in (["table2", "--set", "control_period=0.02"], ["sweep", "--param", "controller.null_space.kp=1,2"]):
         assert main([*command, "--scenario", SCENARIO, "--out", str(tmp_path / "o")]) == 2
         err = capsys.readouterr().err.strip().splitlines()
-        assert len(err) == 1 and "vehicle3d" in err[0]
+        assert len(err) == 1 and ("control_period" in err[0] or "null_space" in err[0]), err
     assert not (tmp_path / "o").exists()
 
 

@@ -132,6 +132,35 @@ def assemble_controller(b: DiagramBuilder, law: str, c, h: float, task, split, r
     return diagram, python
 
 
+def _general_planar_blocks(scenario: Scenario, params):
+    """(task model, force split) of the general path (any AUVMS: control/plant_task_model.py,
+    control/force_split.py) for the planar model: the nominal model is a second plant parsed
+    from the planar URDF, with the planar water as water.HydroBody (planar/general_water.py)
+    and the joint friction, scaled by the scenario's uncertainty. Tested equal to the hand
+    path (NominalTaskModel, RedundancyResolution) to 1e-9 per sample
+    (tests/test_general_task_model.py) and over the paper run (tests/test_planar_general_controller.py)."""
+    from auvms_drake.control.force_split import GeneralizedForceSplit
+    from auvms_drake.control.general_task import GeneralTaskModel
+    from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms
+    from auvms_drake.control.plant_task_model import PlantTaskModel
+    from auvms_drake.control.posture import Posture
+    from auvms_drake.control.task_kinematics import EndEffectorTask
+    from auvms_drake.planar.general_water import planar_hydro_bodies
+
+    c, ns, init = scenario.controller, scenario.controller.null_space, scenario.initial
+    if c.uncertainty_factors:
+        raise ValueError(
+            "controller.task_model = general takes the uncertainty as one factor (controller.uncertainty); "
+            f"controller.uncertainty_factors = {dict(c.uncertainty_factors)} names the planar model's parameters"
+        )
+    bodies = planar_hydro_bodies(scenario.drag, scenario.added_mass, params)
+    friction = JointFrictionModel.from_config(["th1", "th2"], scenario.joint_friction)
+    nominal = NominalPlant(add_planar_auvms, bodies, factor=c.uncertainty, joint_friction=friction)
+    posture = Posture(nominal.plant, [0.0, 0.0, init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit)
+    model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, "end_effector", axes="xy"), posture)
+    return PlantTaskModel(model, scenario.control_period), GeneralizedForceSplit(nominal.plant, 2)
+
+
 def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     """The controller sub-diagram for law 'proposed', 'nl-pid' or 'l-pid'."""
     if law not in CONTROLLERS:
@@ -151,11 +180,16 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     init = scenario.initial
     b = DiagramBuilder()
     ns = c.null_space
-    task = b.AddSystem(
-        NominalTaskModel(model, [init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit, h)
-    )
+    if c.task_model == "general":
+        task, redundancy = _general_planar_blocks(scenario, params)
+        b.AddSystem(task)
+        b.AddSystem(redundancy)
+    else:
+        task = b.AddSystem(
+            NominalTaskModel(model, [init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit, h)
+        )
+        redundancy = b.AddSystem(RedundancyResolution())
     task.set_name("nominal_task_model")
-    redundancy = b.AddSystem(RedundancyResolution())
     redundancy.set_name("redundancy_resolution")
     diagram, python = assemble_controller(b, law, c, h, task, redundancy, DesiredTrajectory(trajectory), initial_estimate(scenario))
     return ControllerHandles(diagram, model, trajectory, python)

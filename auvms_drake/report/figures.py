@@ -19,6 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from auvms_drake.control.controller_names import WITH_OPEN_LOOP  # noqa: E402
+from auvms_drake.studies.ranking import TASK_AXES  # noqa: E402
 from auvms_drake.studies.statistics import moving_rms  # noqa: E402
 
 COLORS = dict(zip(WITH_OPEN_LOOP, ("tab:blue", "tab:orange", "tab:green", "tab:gray")))  # proposed, nl-pid, l-pid, none
@@ -387,7 +388,7 @@ def control_input_figure(runs: dict, title: str):
     axes[1].set_ylabel("RMS ||d tau_ct/dt|| (N/s)")
     axes[1].set_title(f"roughness of the task force command (RMS over {WINDOW:g} s; lower is smoother)", fontsize=9)
     axes[2].set_ylabel("RMS ||d f/dt|| (N/s)")
-    axes[2].set_title(f"roughness of the four thrusts (RMS over {WINDOW:g} s)", fontsize=9)
+    axes[2].set_title(f"roughness of the thrusts (RMS over {WINDOW:g} s)", fontsize=9)
     axes[2].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
@@ -426,8 +427,9 @@ def error_norm_figure(runs: dict, title: str):
 def axis_error_figure(runs: dict, title: str):
     """Per axis: |e| = |mu_d - mu| in mm, log scale: 100 Hz samples faint, 2 s moving
     RMS bold."""
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, layout="constrained")
-    for k, axis in enumerate("xy"):
+    names = TASK_AXES[: next(iter(runs.values()))["ee"].shape[1]]
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 3.25 * len(names)), sharex=True, layout="constrained")
+    for k, axis in enumerate(names):
         ax = axes[k]
         samples = []
         for name, s in runs.items():

@@ -5,7 +5,10 @@
     fig_joints.png            joint angles and applied joint torques against their limits
     fig_thrusts.png           each thruster's delivered thrust and command against its
                               forward (+) and reverse (-) limits
-    fig_tool_path.png         the tool tip (and the vehicle) in three projections of W
+    fig_tool_path.png         the tool tip (and the vehicle) in three projections of W,
+                              with the desired path in a closed loop
+    closed loop also: fig_axis_error.png, fig_error_norm.png, fig_control_input.png
+    (the planar run's figures, per task axis: report/figures.py)
 
 Every array is read with its names (q_names, thruster_names, ...) from the series, so any
 plant's run is drawn; nothing here knows the planar model. The series are the true state
@@ -172,6 +175,9 @@ def tool_path_figure(series, title):
     for a, (h, v, i, j, label) in zip(ax, views):
         p = series["p_WBo"]
         a.plot(p[:, i], p[:, j], color="tab:blue", lw=0.9, alpha=0.6, label="vehicle origin Bo")
+        if "ee_desired" in series:  # closed loop: the desired path, wide and pale, below
+            D = series["ee_desired"]
+            a.plot(D[:, i], D[:, j], color="tab:green", lw=5, alpha=0.35, solid_capstyle="round", label="desired tool path")
         if has_tool:
             T = series["p_WT"]
             a.plot(T[:, i], T[:, j], color="tab:red", lw=1.2, label="tool tip T")
@@ -198,6 +204,16 @@ def vehicle_run_figures(series, directory, title, effort_limits=None) -> list[pa
     ]
     if len(series.get("joint_q_names", [])):
         written.append(save_figure(joints_figure(series, title, effort_limits), d / "fig_joints.png"))
+    if "ee_desired" in series:  # closed loop: the planar run's tracking figures, per task axis
+        from auvms_drake.report.figures import axis_error_figure, control_input_figure, error_norm_figure
+
+        law = str(series["controller_name"])
+        runs = {law: series}
+        written += [
+            save_figure(axis_error_figure(runs, f"{title}: task error per axis"), d / "fig_axis_error.png"),
+            save_figure(error_norm_figure(runs, f"{title}: norm of the task error"), d / "fig_error_norm.png"),
+            save_figure(control_input_figure(runs, f"{title}: task force and its smoothness"), d / "fig_control_input.png"),
+        ]
     return written
 
 

@@ -27,24 +27,33 @@ from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, read
 from auvms_drake.control.controller_names import CONTROLLERS
 from auvms_drake.report.figures import save_figure
 from auvms_drake.report.outputs import write_atomically
-from auvms_drake.scenario import ConstantCurrent, MonteCarloConfig, Scenario
-from auvms_drake.scenario_io import ScenarioError, dump_scenario, validate
+from auvms_drake.scenario import MonteCarloConfig, Scenario
+from auvms_drake.scenario_io import ScenarioError, dump_scenario, scenario_kind, validate
 from auvms_drake.studies.statistics import moving_rms, paired, summarize
 from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
 
 STREAM = 7
 # (label, metrics group, axis or None, metric): what the summary reports.
-METRICS = (
-    ("x ME", "tracking", "x", "max_error"),
-    ("x RMS", "tracking", "x", "rms"),
-    ("x L2", "tracking", "x", "l2"),
-    ("y ME", "tracking", "y", "max_error"),
-    ("y RMS", "tracking", "y", "rms"),
-    ("y L2", "tracking", "y", "l2"),
-    ("‖e‖ RMS", "norm", None, "rms"),
-    ("‖e‖ max, t>=5s", "norm_after_5s", None, "max_error"),
-    ("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"),
-)
+def metrics_for(axes=("x", "y")) -> tuple:
+    """The summary's rows for a task with these axes (planar x, y; 3-D x, y, z)."""
+    rows = tuple((f"{a} {name}", "tracking", a, key) for a in axes for name, key in (("ME", "max_error"), ("RMS", "rms"), ("L2", "l2")))
+    return rows + (
+        ("‖e‖ RMS", "norm", None, "rms"),
+        ("‖e‖ max, t>=5s", "norm_after_5s", None, "max_error"),
+        ("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"),
+    )
+
+
+METRICS = metrics_for()
+
+
+def _axes_of(records) -> tuple:
+    """The task axes the records hold (those of the first finished run)."""
+    for r in records:
+        tracking = (r.get("metrics") or {}).get("tracking")
+        if tracking:
+            return tuple(tracking)
+    return ("x", "y")
 
 
 def _sample(dist, rng) -> float:
@@ -57,11 +66,22 @@ def _sample(dist, rng) -> float:
     return float(rng.uniform(dist.low, dist.high)) if dist.high > dist.low else float(dist.low)
 
 
+def uncertain_names(scenario) -> tuple[str, ...]:
+    """What gets its own model factor: the planar model's parameters
+    (task_space.UNCERTAIN_PARAMETERS), or a 3-D vehicle's uncertainty categories
+    (control/nominal_plant.UNCERTAINTY_CATEGORIES)."""
+    if scenario_kind(scenario) == "vehicle3d":
+        from auvms_drake.control.nominal_plant import UNCERTAINTY_CATEGORIES
+
+        return UNCERTAINTY_CATEGORIES
+    return UNCERTAIN_PARAMETERS
+
+
 def draw(scenario: Scenario, index: int) -> dict:
     """The random conditions of draw `index` (a plain dict: it goes into the records)."""
     mc = scenario.montecarlo
     rng = np.random.default_rng([scenario.seed, STREAM, index])
-    factors = {name: _sample(mc.uncertainty_factor, rng) for name in UNCERTAIN_PARAMETERS}
+    factors = {name: _sample(mc.uncertainty_factor, rng) for name in uncertain_names(scenario)}
     speed = _sample(mc.current_speed, rng)
     direction = _sample(mc.current_direction_deg, rng)
     scale = _sample(mc.disturbance_scale, rng)
@@ -76,11 +96,17 @@ def apply_draw(scenario: Scenario, d: dict) -> Scenario:
     s.controller.uncertainty_factors = dict(d["uncertainty_factors"])
     angle = math.radians(d["current_direction_deg"])
     velocity = [d["current_speed"] * math.cos(angle), d["current_speed"] * math.sin(angle)]
-    if isinstance(s.current, ConstantCurrent):
+    constant = hasattr(s.current, "velocity_W")  # ConstantCurrent(3D); else Gauss-Markov
+    if scenario_kind(s) == "vehicle3d":
+        # The horizontal current is drawn; its vertical component is kept as given.
+        velocity.append((s.current.velocity_W if constant else s.current.mean_W)[2])
+        s.disturbance.wrench = [d["disturbance_scale"] * c for c in s.disturbance.wrench]
+    else:
+        s.disturbance.constant = [d["disturbance_scale"] * c for c in s.disturbance.constant]
+    if constant:
         s.current.velocity_W = velocity
     else:  # Gauss-Markov: keep its dynamics, draw its mean
         s.current.mean_W = velocity
-    s.disturbance.constant = [d["disturbance_scale"] * c for c in s.disturbance.constant]
     s.seed = d["seed"]
     validate(s)
     return s
@@ -136,6 +162,7 @@ def summary(records) -> dict:
     controllers = controllers_of(records)
     draws = sorted({r["labels"]["draw"] for r in records})
     out = {"runs": len(records), "draws": len(draws), "controllers": {}, "paired": {}}
+    rows = metrics_for(_axes_of(records))
     for c in controllers:
         mine = [r for r in records if r["controller"] == c]
         saturated = [r for r in mine if r["status"] == "ok" and r["metrics"]["saturated_fraction"] > SATURATED_SHARE]
@@ -143,13 +170,13 @@ def summary(records) -> dict:
             "ok": sum(r["status"] == "ok" for r in mine),
             "failed": [{"run_id": r["run_id"], "status": r["status"], "error": r.get("error", "")} for r in mine if r["status"] != "ok"],
             "saturated": [{"run_id": r["run_id"], "saturated_fraction": r["metrics"]["saturated_fraction"], **r["labels"]} for r in saturated],
-            "metrics": {label: summarize(_by_draw(records, c, g, a, m, draws)) for label, g, a, m in METRICS},
+            "metrics": {label: summarize(_by_draw(records, c, g, a, m, draws)) for label, g, a, m in rows},
         }
     for i, a in enumerate(controllers):
         for b in controllers[i + 1:]:
             out["paired"][f"{a} - {b}"] = {
                 label: paired(_by_draw(records, a, g, ax, m, draws), _by_draw(records, b, g, ax, m, draws))
-                for label, g, ax, m in METRICS
+                for label, g, ax, m in rows
             }
     return out
 
@@ -171,7 +198,7 @@ def _quartiles(s: dict) -> str:
 def _table(stats_by_column: dict, cell) -> list[str]:
     columns = list(stats_by_column)
     lines = ["| metric | " + " | ".join(columns) + " |", "|---|" + "---|" * len(columns)]
-    for label, *_ in METRICS:
+    for label in next(iter(stats_by_column.values())):
         lines.append(f"| {label} | " + " | ".join(cell(stats_by_column[c][label]) for c in columns) + " |")
     return lines
 
@@ -261,12 +288,14 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
 
     label_keys = ["draw", "seed", "current_speed", "current_direction_deg", "disturbance_scale", "uncertainty_factor_mean"]
 
+    rows = metrics_for(_axes_of(records))
+
     def csv_text(f):
         w = csv.writer(f)
-        w.writerow(["run_id", "controller", "status", *label_keys, *(label for label, *_ in METRICS), "error"])
+        w.writerow(["run_id", "controller", "status", *label_keys, *(label for label, *_ in rows), "error"])
         for r in records:
             w.writerow([r["run_id"], r["controller"], r["status"], *(r["labels"].get(k) for k in label_keys),
-                        *(f"{record_metric(r, g, m, a):.6g}" for _, g, a, m in METRICS), r.get("error", "")])
+                        *(f"{record_metric(r, g, m, a):.6g}" for _, g, a, m in rows), r.get("error", "")])
 
     written.append(write_atomically(out / "montecarlo.csv", csv_text))
     written += figures(records, out)

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import math
 
-AXES = ("x", "y")
+AXES = ("x", "y")  # the planar task's (and the paper's Table 2)
+# Names of the task axes, in order: the planar task is (x, y), the 3-D point task (x, y, z),
+# the pose task adds the orientation error's components (rx, ry, rz).
+TASK_AXES = ("x", "y", "z", "rx", "ry", "rz")
 METRICS = ("max_error", "rms", "l2")
 METRIC_NAMES = {"max_error": "ME", "rms": "RMS", "l2": "L2"}
 DEFAULT_REL_TOL = 0.01
@@ -40,10 +43,12 @@ def rank(values: dict, rel_tol: float = DEFAULT_REL_TOL) -> list[list[str]]:
 
 
 def rankings(results: dict, rel_tol: float = DEFAULT_REL_TOL) -> dict[str, list[list[str]]]:
-    """{'x_max_error': rank(...), ..., 'y_l2': ...} over the controllers in results."""
+    """{'x_max_error': rank(...), ..., 'y_l2': ...} over the controllers in results, for
+    the axes the results have (x, y planar; x, y, z for a 3-D task), in their order."""
+    axes = list(next(iter(results.values()))) if results else list(AXES)
     return {
         f"{axis}_{metric}": rank({name: float(r[axis][metric]) for name, r in results.items()}, rel_tol)
-        for axis in AXES for metric in METRICS
+        for axis in axes for metric in METRICS
     }
 
 

@@ -18,7 +18,9 @@ Branches, in the order signals flow through the diagram:
     sensors      -> StateSensors (lag, seeded noise, sized from the plant)
     open_loop    -> constant sources: a body wrench or per-thruster thrusts; joint torques
     initial      -> the plant's initial state
+    controller   -> the paper's laws on the tool point (vehicle/closed_loop.py), with --controller
     simulator    -> Drake's SimulatorConfig
+    montecarlo, batch -> what `auvms montecarlo` draws, where batches run
 
 The defaults are the shipped BlueROV2 Heavy + 4-DOF Reach-Alpha-like arm; every number comes
 from `vehicle.bluerov2_heavy`, which cites its source. Frames: Drake's world W is z up; B is
@@ -32,7 +34,8 @@ import typing
 
 from pydrake.systems.analysis import SimulatorConfig
 
-from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig, PIDGains
+from auvms_drake.control.trajectory3d import Trajectory3DConfig
+from auvms_drake.scenario import BatchConfig, DisturbanceEstimatorConfig, FuzzyPIDConfig, MonteCarloConfig, PIDGains
 from auvms_drake.vehicle import bluerov2_heavy as rov
 from auvms_drake.vehicle.current import ConstantCurrent3D, GaussMarkovCurrent3D
 from auvms_drake.vehicle.sensors import StateSensorConfig
@@ -265,9 +268,10 @@ def _nlpid_3d():
 def _lpid_3d():
     # The planar rule (scenario._lpid_gains, docs/control.md), applied to this plant and fixed
     # before the uncertain comparison: KP = KI = k, KD = 0.12 k, the smallest k of
-    # {200, 500, 1000, 2000} whose ideal-condition run keeps the max error after 5 s below 5 mm
-    # (docs/results.md section 8 gives the measured values).
-    return PIDGains(KP=[500.0] * 3, KI=[500.0] * 3, KD=[60.0] * 3, integral_limit=1.0)
+    # {200, 500, 1000, 2000} whose run in scenario bluerov2_ideal keeps the max error after
+    # 5 s below 5 mm. Measured (docs/results.md section 8): k = 200 gives 0.14 / 0.30 / 0.95 mm
+    # (x / y / z), so k = 200 (k = 500 oscillates and diverges there at t = 33.7 s).
+    return PIDGains(KP=[200.0] * 3, KI=[200.0] * 3, KD=[24.0] * 3, integral_limit=1.0)
 
 
 @dc.dataclass
@@ -298,7 +302,8 @@ class VehicleControllerConfig:
     Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis, as the planar controller's.
     uncertainty: the nominal model holds `uncertainty` x the true inertias, added mass,
     damping and buoyancy (0.8: the paper's 20 %); uncertainty_factors overrides one
-    category (control/nominal_plant.UNCERTAIN_CATEGORIES). period: the control sample (s).
+    category (control/nominal_plant.UNCERTAINTY_CATEGORIES). period: the control sample (s).
+    trajectory: the tool's desired path, offsets from its initial point (control/trajectory3d.py).
     """
 
     period: float = 0.01
@@ -313,6 +318,7 @@ class VehicleControllerConfig:
     nlpid: PIDGains = dc.field(default_factory=_nlpid_3d)
     estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
     posture: PostureConfig = dc.field(default_factory=PostureConfig)
+    trajectory: Trajectory3DConfig = dc.field(default_factory=Trajectory3DConfig)
 
 
 def _default_simulator():
@@ -341,6 +347,11 @@ class VehicleScenario:
     initial: InitialState3D = dc.field(default_factory=InitialState3D)
     controller: VehicleControllerConfig = dc.field(default_factory=VehicleControllerConfig)
     simulator: SimulatorConfig = dc.field(default_factory=_default_simulator)
+    # `auvms montecarlo` (the planar branch's distributions: a model factor per uncertainty
+    # category, the horizontal current's speed and direction, the disturbance wrench's scale,
+    # the seed) and where batches run: studies/montecarlo.py, docs/batch.md.
+    montecarlo: MonteCarloConfig = dc.field(default_factory=MonteCarloConfig)
+    batch: BatchConfig = dc.field(default_factory=BatchConfig)
 
 
 __all__ = [

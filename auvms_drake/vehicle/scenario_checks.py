@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import re
 
-from auvms_drake.scenario_io import _SCHEMES, ScenarioError, _leaves
+from auvms_drake.scenario_io import _SCHEMES, ScenarioError, _leaves, _validate_montecarlo
 from auvms_drake.vehicle.scenario import KIND, Coefficients, VehicleScenario
 
 # Fixed sizes of list-valued keys (a single number given to one fills it: docs/cli.md).
@@ -21,6 +21,10 @@ SIZES = {
     "current.velocity_W": 3, "current.mean_W": 3, "current.stddev": 3, "current.max_deviation": 3,
     "disturbance.p_BoQ_B": 3, "disturbance.wrench": 6,
     "open_loop.wrench_B": 6,
+    # the controller's per-axis gains (the position task's three axes) and attitude gains
+    **{f"controller.{k}": 3 for k in ("Kc", "Lambda", "Gamma", "fuzzy.Ke", "fuzzy.Kd", "fuzzy.K1", "fuzzy.K2",
+                                      "nlpid.KP", "nlpid.KI", "nlpid.KD", "lpid.KP", "lpid.KI", "lpid.KD",
+                                      "posture.attitude_kp", "posture.attitude_kd", "posture.attitude_ki")},
 }
 # Sizes of keys inside list entries (thrusters.units[i].p_BoT_B, water.bodies[i].p_BoC_B, ...).
 _ENTRY_SIZES = {
@@ -28,19 +32,22 @@ _ENTRY_SIZES = {
     "semi_axes": 3, "drag_coefficients": 3, "quadratic_damping": 6,
 }
 _POSITIVE = (
-    "duration", "log_period", "water.density", "current.time_constant", "current.sample_period",
+    "duration", "controller.period", "controller.uncertainty", "controller.fuzzy.integral_limit", "controller.nlpid.integral_limit",
+    "controller.lpid.integral_limit", "controller.posture.integral_limit", "log_period", "water.density", "current.time_constant", "current.sample_period",
     "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy",
     "max_forward", "max_reverse", "radius", "length", "size", "semi_axes",
 )
 _NONNEGATIVE = (
-    "seed", "model.joint_effort_limits", "current.stddev", "current.max_deviation", "sensors.", "time_constant",
+    "seed", "controller.Kc", "controller.Lambda", "controller.Gamma", "controller.fuzzy.", "controller.nlpid.", "controller.lpid.", "controller.posture.",
+    "controller.estimator.initial_range", "model.joint_effort_limits", "current.stddev", "current.max_deviation", "sensors.", "time_constant",
     "volume", "quadratic_damping", "drag_coefficient", "axial_drag_coefficient", "drag_coefficients",
 )
-_MAY_BE_INFINITE = ("current.max_deviation",)
+_MAY_BE_INFINITE = ("current.max_deviation", "montecarlo.")
 _CHOICES = {
     "disturbance.frame": ("world", "body", "none"),
     "open_loop.thruster_command": ("wrench", "thrust"),
     "water.implementation": ("separate", "fused"),
+    "controller.task": ("position",),  # the pose task exists as a model (control/task_kinematics.py), not yet as a study
 }
 
 
@@ -103,6 +110,9 @@ def validate_vehicle_scenario(scenario: VehicleScenario) -> None:
                 )
     _check_thrusters(scenario)
     _check_water_bodies(scenario)
+    if scenario.controller.period > scenario.duration:
+        raise ScenarioError(f"scenario key 'controller.period' = {scenario.controller.period}: longer than duration {scenario.duration}")
+    _validate_montecarlo(scenario.montecarlo)
 
 
 def _check_entry_sizes(prefix: str, entry) -> None:

@@ -33,9 +33,11 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Saturation
+from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Saturation, ZeroOrderHold
 
 from auvms_drake.scenario_io import ScenarioError
+from auvms_drake.report.outputs import FEEDBACK_UNITS
+from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.simulate import _install_divergence_monitor
 from auvms_drake.vehicle.current import OceanCurrent3D
 from auvms_drake.vehicle.disturbance import BodyWrench, constant_world_wrench
@@ -249,8 +251,11 @@ def _sized(values, n, key, what):
     return np.asarray(values, dtype=float)
 
 
-def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> VehicleSimulation:
+def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None, controller: str = "none") -> VehicleSimulation:
     """The diagram of the module docstring in an initialized-ready Simulator.
+
+    controller: "none" (the open-loop commands) or one of the paper's laws, whose controller
+    sub-diagram (vehicle/closed_loop.py) then commands the thrusters' wrench and the joints.
 
     meshcat: also a MeshcatVisualizer in the diagram (scripts/example_bluerov2_open_loop.py);
     its 32 Hz publish events cut the integrator's steps, so the CLI records through a
@@ -284,18 +289,33 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
                 raise ScenarioError(f"scenario key 'water.trim_float' = true: {e}; set it to false") from None
             bodies = hydro_bodies(plant, scenario.water, trim, scenario.model.vehicle_body)
 
-    # thrusters and their constant command
+    # the controller (closed loop), or the constant commands (open loop)
     command = scenario.open_loop
+    control = None
+    if controller != "none":
+        from auvms_drake.vehicle.closed_loop import make_vehicle_controller
+
+        control = make_vehicle_controller(scenario, controller, lambda p: add_model(p, scenario.model), bodies, q0)
+        builder.AddSystem(control.diagram)
     units = _thruster_units(scenario)
-    thrusters = builder.AddSystem(Thrusters(plant, units, command=command.thruster_command))
-    if command.thruster_command == "thrust":
+    thrusters = builder.AddSystem(Thrusters(plant, units, command="wrench" if control else command.thruster_command))
+    if control is not None:
+        # Sampled and held in C++ (as the planar diagram): the integrator's stages between
+        # samples never call the Python controller.
+        period = scenario.controller.period
+        wrench_hold = builder.AddSystem(ZeroOrderHold(period, 6))
+        wrench_hold.set_name("body_wrench_hold")
+        builder.Connect(control.diagram.GetOutputPort("body_wrench_B"), wrench_hold.get_input_port())
+        builder.Connect(wrench_hold.get_output_port(), thrusters.GetInputPort("wrench_B"))
+    elif command.thruster_command == "thrust":
         source = ConstantVectorSource(_sized(command.thrust, len(units), "open_loop.thrust", "one per thruster"))
         builder.AddSystem(source)
         builder.Connect(source.get_output_port(), thrusters.GetInputPort("thrust_command"))
     else:
         source = builder.AddSystem(ConstantVectorSource(np.asarray(command.wrench_B, dtype=float)))
         builder.Connect(source.get_output_port(), thrusters.GetInputPort("wrench_B"))
-    source.set_name("thruster_command")
+    if control is None:
+        source.set_name("thruster_command")
     builder.Connect(plant.get_body_poses_output_port(), thrusters.GetInputPort("body_poses"))
     spatial = [thrusters.GetOutputPort("spatial_forces")]
 
@@ -318,7 +338,12 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
 
     # joint torques: given, or the constant hold at the initial configuration
     joint_port = None
-    if na:
+    if na and control is not None:
+        torque_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, na))
+        torque_hold.set_name("joint_torque_hold")
+        builder.Connect(control.diagram.GetOutputPort("joint_torques"), torque_hold.get_input_port())
+        joint_port = torque_hold.get_output_port()
+    elif na:
         if command.joint_torques:
             torques = _sized(command.joint_torques, na, "open_loop.joint_torques", f"one per actuator: {n_act}")
         elif scenario.water.enabled:
@@ -328,6 +353,7 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
         joint_command = builder.AddSystem(ConstantVectorSource(torques))
         joint_command.set_name("joint_torque_command")
         joint_port = joint_command.get_output_port()
+    if na:
         limits = scenario.model.joint_effort_limits
         if limits:
             limit = _sized(limits, na, "model.joint_effort_limits", f"one per actuator: {n_act}")
@@ -356,6 +382,9 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
         raise ScenarioError(f"scenario key 'sensors': {e}") from None
     sensors.set_name("sensors")
     builder.Connect(plant.get_state_output_port(), sensors.GetInputPort("state"))
+    if control is not None:
+        builder.Connect(sensors.GetOutputPort("q_measured"), control.diagram.GetInputPort("q_measured"))
+        builder.Connect(sensors.GetOutputPort("v_measured"), control.diagram.GetInputPort("v_measured"))
 
     period = scenario.log_period
     ports = {
@@ -366,8 +395,16 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
         "thrust_command": thrusters.GetOutputPort("thrust_command_saturated"),
         "current": current.GetOutputPort("velocity_W"),
     }
-    if command.thruster_command == "wrench":
+    if control is not None or command.thruster_command == "wrench":
         ports["saturation_scale"] = thrusters.GetOutputPort("saturation_scale")
+    if control is not None:
+        # Held too (as the planar diagram's diagnostics_hold): a logger reading the controller
+        # after the sample's updates would run the Python controller a second time per sample.
+        diag_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, 3 * control.m))
+        diag_hold.set_name("diagnostics_hold")
+        builder.Connect(control.diagram.GetOutputPort("diagnostics"), diag_hold.get_input_port())
+        ports["diagnostics"] = diag_hold.get_output_port()
+        ports["wrench_command_B"] = wrench_hold.get_output_port()
     if joint_port is not None:
         ports["joint_torque"] = joint_port
     loggers = {}
@@ -389,7 +426,8 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None) -> Vehicle
     x0 = np.concatenate([q0, v0])
     sensors.set_initial_state(context, x0)
     _install_divergence_monitor(simulator, plant)
-    return VehicleSimulation(scenario, diagram, simulator, plant, thrusters, sensors, water, bodies, trim, loggers, layout, x0)
+    return VehicleSimulation(scenario, diagram, simulator, plant, thrusters, sensors, water, bodies, trim, loggers, layout, x0,
+                             control)
 
 
 # ---------------------------------------------------------------- logs
@@ -420,6 +458,15 @@ def vehicle_timeseries(sim: VehicleSimulation) -> dict:
     series.update(data)
     if "saturation_scale" in series:
         series["saturation_scale"] = series["saturation_scale"][:, 0]
+    if sim.control is not None:
+        # As the planar series (simulate.timeseries): the controller's held signals, the
+        # tool point as the task's end effector and the desired path at the log times.
+        m = sim.control.m
+        diag = series.pop("diagnostics")
+        series["tau_ct"], series["feedback"], series["tau_dis_hat"] = diag[:, :m], diag[:, m:2 * m], diag[:, 2 * m:]
+        series["ee"] = series["p_WT"][:, :m]
+        series["ee_desired"] = sim.control.trajectory.sample(series["t"])[0]
+        series["controller_name"] = np.array(sim.control.law)
     series.update(
         q_names=np.array(layout.q_names), v_names=np.array(layout.v_names),
         joint_q_names=np.array([layout.q_names[i] for i in layout.joint_q]),
@@ -467,7 +514,11 @@ _FIXED_COLUMNS = {
     "current": ["current_x_m_per_s", "current_y_m_per_s", "current_z_m_per_s"],
 }
 SERIES_ORDER = ("t", "q", "v", "q_measured", "v_measured", "p_WBo", "rpy_WB", "nu_B", "p_WT", "thrust",
-                "thrust_command", "saturation_scale", "joint_torque", "current")
+                "thrust_command", "saturation_scale", "joint_torque", "current",
+                "ee_desired", "tau_ct", "feedback", "tau_dis_hat", "wrench_command_B")
+# The closed loop's channels, per task axis (x, y, z): name stem and unit.
+_TASK_COLUMNS = {"ee_desired": ("tool_desired_{}", "m"), "tau_ct": ("task_force_{}", "N"),
+                 "feedback": ("feedback_{}", None), "tau_dis_hat": ("disturbance_estimate_{}", "N")}
 
 
 def series_columns(series: dict) -> dict:
@@ -484,6 +535,12 @@ def series_columns(series: dict) -> dict:
     columns["thrust"] = [f"{n}_N" for n in thrusters]
     columns["thrust_command"] = [f"{n}_command_N" for n in thrusters]
     columns["joint_torque"] = [f"{n}_{u}" for n, u in zip(actuators, (str(s) for s in series["actuator_units"]))]
+    for name, (stem, unit) in _TASK_COLUMNS.items():
+        if name in series:
+            if name == "feedback":  # S has the unit of what it stands for in each law
+                unit = FEEDBACK_UNITS[str(series["controller_name"])]
+            columns[name] = [f"{stem.format(a)}_{unit}" for a in TASK_AXES[: series[name].shape[1]]]
+    columns["wrench_command_B"] = [f"wrench_command_{a}" for a in ("X_N", "Y_N", "Z_N", "K_Nm", "M_Nm", "N_Nm")]
     return {name: columns[name] for name in SERIES_ORDER if name in series}
 
 

@@ -1,0 +1,127 @@
+"""The paper's controllers on a 3-D vehicle: the controller sub-diagram of a vehicle3d scenario.
+
+    q_measured, v_measured (StateSensors)
+        --> controller_<law>  (control/controllers.assemble_controller, the planar wiring)
+              desired_trajectory   Trajectory3D from the tool's initial point p_WT(0)
+              plant_task_model     PlantTaskModel(GeneralTaskModel(NominalPlant, EndEffectorTask, Posture))
+              fuzzy_pid | pid_feedback, control_law_<law>, disturbance_estimator
+              force_split          GeneralizedForceSplit
+        --> body_wrench_B (6)   --> ZeroOrderHold --> Thrusters.wrench_B (allocation, limits, lag)
+        --> joint_torques (na)  --> ZeroOrderHold --> joint effort limits --> plant / water actuation
+
+The nominal model is a second MultibodyPlant parsed from the scenario's own model file, with
+the uncertainty applied per category (control/nominal_plant.py) and the scenario's water
+bodies (the trim float included: it is part of the vehicle as built) scaled the same way; it
+knows neither the current nor the disturbance. Nothing here knows the vehicle: sizes come
+from the plant and the scenario.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder
+
+from auvms_drake.control.controllers import assemble_controller
+from auvms_drake.control.force_split import GeneralizedForceSplit
+from auvms_drake.control.general_task import GeneralTaskModel
+from auvms_drake.control.nominal_plant import NominalPlant
+from auvms_drake.control.plant_task_model import PlantTaskModel
+from auvms_drake.control.posture import Posture
+from auvms_drake.control.task_kinematics import EndEffectorTask
+from auvms_drake.control.trajectory3d import Trajectory3D
+from auvms_drake.control.trajectory_source import DesiredTrajectory
+from auvms_drake.scenario_io import ScenarioError
+
+TASK_DIMENSIONS = {"position": 3, "pose": 6}
+
+
+@dc.dataclass
+class VehicleControl:
+    """The controller sub-diagram and what reads its logs (as planar ControllerHandles)."""
+
+    diagram: object
+    model: GeneralTaskModel
+    trajectory: Trajectory3D
+    python_systems: list
+    law: str
+    m: int
+
+
+def _fill(values, n, key):
+    """A gain list for n coordinates: one value fills all, else exactly n (ScenarioError)."""
+    values = [float(x) for x in values]
+    if len(values) == 1:
+        return values * n
+    if len(values) != n:
+        raise ScenarioError(f"scenario key '{key}' = {values}: expected 1 or {n} values (one per arm joint)")
+    return values
+
+
+def initial_estimate(scenario, m: int) -> np.ndarray:
+    """The estimator's random initial value, uniform in +/- initial_range per axis, drawn
+    from the scenario's seed (the planar rule, control/controllers.initial_estimate)."""
+    r = scenario.controller.estimator.initial_range
+    return np.random.default_rng([scenario.seed, 22]).uniform(-r, r, m)
+
+
+def tool_point_W(plant, q, frame: str) -> np.ndarray:
+    """p_WT of the tool frame's origin at positions q."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    return plant.GetFrameByName(frame).CalcPoseInWorld(context).translation().copy()
+
+
+def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> VehicleControl:
+    """The controller sub-diagram (module docstring) for law 'proposed', 'nl-pid' or 'l-pid'.
+
+    add_model: callable(plant) adding the scenario's model to an unfinalized plant; bodies:
+    the simulated plant's water.HydroBody list (true values); q0: the initial positions (the
+    posture to hold and the trajectory's start)."""
+    c = scenario.controller
+    m = TASK_DIMENSIONS[c.task]
+    for key in ("Kc", "Lambda", "Gamma"):
+        if len(getattr(c, key)) != m:
+            raise ScenarioError(f"scenario key 'controller.{key}' = {getattr(c, key)}: the {c.task} task has {m} axes")
+    try:
+        nominal = NominalPlant(add_model, bodies, factor=c.uncertainty, factors=c.uncertainty_factors,
+                               rho=scenario.water.density)
+    except ValueError as e:
+        raise ScenarioError(f"scenario key 'controller.uncertainty_factors': {e}") from None
+    frame = scenario.model.tool_frame
+    if not frame:
+        raise ScenarioError("scenario key 'model.tool_frame' = '': a controller needs the tool frame it moves")
+    task = EndEffectorTask(nominal.plant, frame, axes="xyz", pose=c.task == "pose")
+    p = c.posture
+    n_joints = nominal.nv - 6
+    try:
+        posture = Posture(
+            nominal.plant, q0,
+            kp=[*p.attitude_kp, *_fill(p.joint_kp, n_joints, "controller.posture.joint_kp")],
+            kd=[*p.attitude_kd, *_fill(p.joint_kd, n_joints, "controller.posture.joint_kd")],
+            ki=[*p.attitude_ki, *_fill(p.joint_ki, n_joints, "controller.posture.joint_ki")],
+            integral_limit=p.integral_limit,
+        )
+    except ValueError as e:
+        raise ScenarioError(f"scenario key 'controller.posture': {e}") from None
+    model = GeneralTaskModel(nominal, task, posture)
+    start = tool_point_W(nominal.plant, q0, frame)
+    if m == 6:
+        raise ScenarioError("scenario key 'controller.task' = 'pose': the 3-D study's trajectory gives positions only; use 'position'")
+    try:
+        trajectory = Trajectory3D(c.trajectory, initial_point_W=start, key="controller.trajectory")
+    except ValueError as e:
+        raise ScenarioError(str(e)) from None
+
+    b = DiagramBuilder()
+    task_block = b.AddSystem(PlantTaskModel(model, c.period))
+    task_block.set_name("plant_task_model")
+    split = b.AddSystem(GeneralizedForceSplit(nominal.plant, m, vehicle_body=scenario.model.vehicle_body))
+    split.set_name("force_split")
+    diagram, python = assemble_controller(b, law, c, c.period, task_block, split, DesiredTrajectory(trajectory),
+                                          initial_estimate(scenario, m))
+    return VehicleControl(diagram, model, trajectory, python, law, m)
+
+
+__all__ = ["make_vehicle_controller", "VehicleControl", "TASK_DIMENSIONS", "tool_point_W"]
