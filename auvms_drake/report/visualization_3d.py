@@ -22,6 +22,8 @@ import numpy as np
 
 from auvms_drake.report.visualization import (
     CURRENT_M_PER_MPS,
+    DESIRED_POINT_RGBA,
+    DESIRED_RGBA,
     CURRENT_RGBA,
     RECORDING_FPS,
     SEABED_GRID_RGBA,
@@ -42,6 +44,8 @@ from auvms_drake.report.visualization import (
 
 TOOL_PATH = "/tool-tip path (red line)"
 VEHICLE_PATH = "/vehicle path (blue line)"
+DESIRED_PATH_3D = "/desired tool path (green line)"
+DESIRED_POINT_3D = "/desired tool point (green ball)"
 CURRENT_ARROW = "/current (cyan arrow, 1 m = 0.4 m per s)"
 SEABED = "/seabed (1 m grid)"
 TOOL_RGBA = (1.0, 0.2, 0.2, 1.0)
@@ -108,10 +112,16 @@ class Scene3D:
         meshcat.SetTransform(SEABED, RigidTransform([centre[0], centre[1], self.seabed_z - 0.01]))
         start, end = _grid_segments(12)
         meshcat.SetLineSegments(f"{SEABED}/grid", start, end, 1.0, _rgba(SEABED_GRID_RGBA))
+        self.has_desired = "ee_desired" in series  # closed loop: the tool's desired path
+        if self.has_desired:
+            from pydrake.geometry import Sphere
+
+            meshcat.SetLine(DESIRED_PATH_3D, np.asarray(series["ee_desired"], dtype=float).T, 6.0, _rgba(DESIRED_RGBA))
+            meshcat.SetObject(DESIRED_POINT_3D, Sphere(0.02), _rgba(DESIRED_POINT_RGBA))
         target = np.asarray(series["p_WBo"][0], dtype=float)
         meshcat.SetCameraPose(target + np.array(CAMERA_OFFSET), target)
 
-    def show(self, t, q, thrust, current, p_WBo, keys: _Keys):
+    def show(self, t, q, thrust, current, p_WBo, keys: _Keys, desired=None):
         """Poses everything at time t into Meshcat's animation (Meshcat must be recording)."""
         from pydrake.math import RotationMatrix
 
@@ -127,6 +137,8 @@ class Scene3D:
         keys.set(f"{CURRENT_ARROW}/arrow", "scale", [1.0, 1.0, CURRENT_M_PER_MPS * speed], t)
         for path, f in zip(self.thrust_paths, thrust):
             keys.set(path, "scale", [1.0, 1.0, THRUST_M_PER_N * f], t)
+        if desired is not None:
+            keys.set(DESIRED_POINT_3D, "position", [float(x) for x in desired], t)
 
     def trace_piece(self, root, name, points, rgba):
         if len(points) >= 2:
@@ -142,7 +154,8 @@ def record_replay_3d(scene: Scene3D, series, fps: float = RECORDING_FPS):
     colour = {root: rgba for root, _, rgba in traces}
 
     def show(time, i, keys):
-        scene.show(time, series["q"][i], series["thrust"][i], series["current"][i], series["p_WBo"][i], keys)
+        desired = series["ee_desired"][i] if scene.has_desired else None
+        scene.show(time, series["q"][i], series["thrust"][i], series["current"][i], series["p_WBo"][i], keys, desired)
 
     publish_replay(scene.meshcat, series["t"], [(root, points) for root, points, _ in traces],
                    lambda root, name, points: scene.trace_piece(root, name, points, colour[root]), show, fps)
@@ -156,6 +169,8 @@ def _legend(scenario, controller, series, scene) -> str:
 
     if "p_WT" in series:
         row('<i class="line"></i>', f"tool-tip path ({html.escape(scenario.model.tool_frame)}), drawn as travelled")
+    if "ee_desired" in series:
+        row('<i class="line desired"></i>', "desired tool path (green line) and the desired point now (green ball)")
     row('<i class="line vehicle"></i>', "vehicle origin's path")
     n = len(scenario.thrusters.units)
     row('<i class="arrow thrust"></i>', f"thrust of each of the {n} thrusters, along its axis (1 m = {1 / THRUST_M_PER_N:g} N)")
@@ -166,7 +181,8 @@ def _legend(scenario, controller, series, scene) -> str:
     return legend_box(f"<b>{html.escape(controller)}</b> on <b>{html.escape(scenario.name)}</b> (3-D), {duration:g} s", rows)
 
 
-_VEHICLE_STYLE = "<style>#auvms-legend .vehicle { background: rgb(89, 153, 255); }</style>"
+_VEHICLE_STYLE = ("<style>#auvms-legend .vehicle { background: rgb(89, 153, 255); } "
+                  "#auvms-legend .desired { background: rgb(77, 255, 102); }</style>")
 
 
 def recording_html_3d(scenario, controller: str, series, meshcat=None) -> str:
