@@ -34,8 +34,7 @@ from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.task_model import NominalTaskModel
 from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.model import level_trim
-from auvms_drake.vehicle.simulation import _level, add_model, hydro_bodies, initial_state, plant_layout
+from auvms_drake.vehicle.simulation import add_model, initial_state, plant_layout, scenario_water_bodies
 
 OUTPUTS = ("mu", "mu_dot", "task_inertia", "task_bias", "jacobian", "null_space_force")
 
@@ -61,9 +60,7 @@ def rov_block(pose):
     plant.Finalize()
     layout = plant_layout(plant, s)
     q0, _ = initial_state(plant, layout, s)
-    bodies = hydro_bodies(plant, s.water)
-    trim = level_trim(plant, _level(q0, layout), bodies, s.water.density, vehicle_body=s.model.vehicle_body)
-    bodies = hydro_bodies(plant, s.water, trim, s.model.vehicle_body)
+    bodies, _ = scenario_water_bodies(plant, s, q0, layout)
     nominal = NominalPlant(lambda p: add_model(p, s.model), bodies, factor=0.8, rho=s.water.density)
     posture = Posture(nominal.plant, q0, [4.0] * 7, [4.0] * 7, [2.0] * 7)
     model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, s.model.tool_frame, pose=pose), posture)

@@ -204,6 +204,23 @@ def hydro_bodies(plant, water_cfg, trim=(0.0, np.zeros(3)), vehicle_body="") -> 
     return bodies
 
 
+def scenario_water_bodies(plant, scenario: VehicleScenario, q0, layout: "PlantLayout"):
+    """(water bodies, trim) of the scenario on a finalized plant: its water entries, with the
+    trim float of vehicle.model.level_trim merged into the vehicle when water.trim_float
+    (sized at q0 with the vehicle level); ([], (0, 0)) without water."""
+    if not scenario.water.enabled:
+        return [], (0.0, np.zeros(3))
+    bodies, trim = hydro_bodies(plant, scenario.water), (0.0, np.zeros(3))
+    if scenario.water.trim_float:
+        try:
+            trim = level_trim(plant, _level(q0, layout), bodies, scenario.water.density,
+                              vehicle_body=scenario.model.vehicle_body)
+        except ValueError as e:
+            raise ScenarioError(f"scenario key 'water.trim_float' = true: {e}; set it to false") from None
+        bodies = hydro_bodies(plant, scenario.water, trim, scenario.model.vehicle_body)
+    return bodies, trim
+
+
 # ---------------------------------------------------------------- initial state
 def initial_state(plant, layout: PlantLayout, scenario: VehicleScenario):
     """(q0, v0) from scenario.initial; ScenarioError if a list does not fit the plant."""
@@ -279,15 +296,7 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None, controller
         raise ScenarioError(f"scenario key 'disturbance.body' = '{disturbance.body}': the model has no body named so")
 
     # water bodies (validated now, so that a bad entry is named before anything is built)
-    bodies, trim = [], (0.0, np.zeros(3))
-    if scenario.water.enabled:
-        bodies = hydro_bodies(plant, scenario.water)
-        if scenario.water.trim_float:
-            try:
-                trim = level_trim(plant, _level(q0, layout), bodies, rho, vehicle_body=scenario.model.vehicle_body)
-            except ValueError as e:
-                raise ScenarioError(f"scenario key 'water.trim_float' = true: {e}; set it to false") from None
-            bodies = hydro_bodies(plant, scenario.water, trim, scenario.model.vehicle_body)
+    bodies, trim = scenario_water_bodies(plant, scenario, q0, layout)
 
     # the controller (closed loop), or the constant commands (open loop)
     command = scenario.open_loop
