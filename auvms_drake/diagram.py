@@ -4,7 +4,7 @@ Read top to bottom it is the plant half of the paper's block diagram (Fig. 6), e
 
     M(q) q'' + C(q, q') q' + D(q, q') q' + G(q) + F(q, q') = tau + d
 
-    body wrench -> thrust allocator -> thrusters --+
+    body wrench -> thrusters (allocation, lag) ----+
     joint torques -> joint motors -----------------+
     external disturbance d ------------------------+--> sum of applied forces --+
     joint friction F ------------------------------+                            |
@@ -33,13 +33,17 @@ from auvms_drake.planar.current import OceanCurrent
 from auvms_drake.planar.disturbance import ExternalDisturbance, is_constant_world
 from auvms_drake.planar.hydrodynamics import Hydrodynamics
 from auvms_drake.planar.joint_friction import JointFriction
-from auvms_drake.planar.joint_motors import JointMotors
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.general_water import add_planar_water
 from auvms_drake.planar.plant import add_auvms_plant, rigid_body_params
 from auvms_drake.scenario import Scenario
 from auvms_drake.planar.sensors import Sensors
-from auvms_drake.planar.thrusters import ThrustAllocator, Thrusters
+from auvms_drake.planar.thrusters import ThrustGeneralizedForce, Thrusters
+from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
+
+# The arm's motor joints of models/auvms_planar.urdf (no actuators there: the torques enter
+# as a generalized force, which the added-mass block sees).
+ARM_JOINTS = ("th1", "th2")
 
 
 @dataclasses.dataclass
@@ -50,12 +54,12 @@ class AuvmsPlantHandles:
     scene_graph: object
     params: RigidBodyParams
     current: object
-    thrusters: object
-    allocator: object
+    thrusters: object  # the general thruster block: allocation, lag (vehicle/thrusters.py)
+    allocator: object  # the same block (its saturation_scale output)
     joint_motors: object
     sensors: object
     hydrodynamics: object | None  # the Hydrodynamics block, or the general path's water.Water
-    body_wrench_input: object  # (held, then) to the ThrustAllocator: body wrench [X, Y, N]_B (3)
+    body_wrench_input: object  # (held, then) to the thrusters' allocation: body wrench [X, Y, N]_B (3)
     joint_torque_input: object  # JointMotors torque_command (2), limited (then held) inside
     python_systems: list
 
@@ -78,23 +82,29 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
         if not is_constant_world(scenario.disturbance):
             builder.Connect(state, disturbance.GetInputPort("state"))
 
-    # Actuators. Commands are sampled and held every control period (C++ ZeroOrderHolds:
-    # the body wrench here, which keeps the Python allocator cached between samples, and
-    # the joint torques inside the motor block), unless the controller holds them itself.
-    allocator = builder.AddSystem(ThrustAllocator(scenario.thrusters))
-    body_wrench_input = allocator.GetInputPort("body_wrench_B")
+    # Actuators: the general thruster and joint-motor blocks (vehicle/), parameterised by
+    # the planar hull's four thrusters and the arm's two joints. Commands are sampled and
+    # held every control period (C++ ZeroOrderHolds: the body wrench here, which keeps the
+    # Python allocation cached between samples, and the joint torques inside the motor
+    # block), unless the controller holds them itself.
+    thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
+    body_wrench_input = thrusters.GetInputPort("wrench_B")
     if command_holds:
         wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.control_period, 3))
         wrench_hold.set_name("body_wrench_hold")
         builder.Connect(wrench_hold.get_output_port(), body_wrench_input)
         body_wrench_input = wrench_hold.get_input_port()
-    thrusters = builder.AddSystem(Thrusters(scenario.thrusters))
-    builder.Connect(allocator.GetOutputPort("thrust_command"), thrusters.GetInputPort("thrust_command"))
-    builder.Connect(state, thrusters.GetInputPort("state"))
-    motors = builder.AddSystem(JointMotors(scenario.joint_motors, scenario.control_period if command_holds else None))
+    thrust_force = builder.AddSystem(ThrustGeneralizedForce(scenario.thrusters))
+    builder.Connect(thrusters.GetOutputPort("thrust"), thrust_force.GetInputPort("thrust"))
+    builder.Connect(state, thrust_force.GetInputPort("state"))
+    motor_cfg = scenario.joint_motors
+    motors = builder.AddSystem(JointMotors(
+        motor_cfg.max_torque, motor_cfg.time_constant, scenario.control_period if command_holds else None,
+        selection=joint_selection(plant, ARM_JOINTS),
+    ))
 
     # Every generalized force the water does not make: tau + d - F.
-    forces = [thrusters.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
+    forces = [thrust_force.GetOutputPort("generalized_force"), motors.GetOutputPort("generalized_force")]
     if disturbance is not None:
         forces.append(disturbance.GetOutputPort("generalized_force"))
     if scenario.joint_friction.enabled:
@@ -132,17 +142,17 @@ def add_auvms(builder: DiagramBuilder, scenario: Scenario, command_holds: bool =
     if applied is not None:
         builder.Connect(applied, plant.get_applied_generalized_force_input_port())
 
-    sensors = builder.AddSystem(Sensors(scenario.sensors))
+    sensors = builder.AddSystem(Sensors(plant, scenario.sensors))
     builder.Connect(state, sensors.GetInputPort("state"))
 
-    python_systems = [allocator.GetSubsystemByName("thrust_allocation"), *water_systems]
+    python_systems = [thrusters.GetSubsystemByName("thrust_allocation"), *water_systems]
     return AuvmsPlantHandles(
         plant=plant,
         scene_graph=scene_graph,
         params=params,
         current=current,
         thrusters=thrusters,
-        allocator=allocator,
+        allocator=thrusters,
         joint_motors=motors,
         sensors=sensors,
         hydrodynamics=hydrodynamics,

@@ -94,7 +94,7 @@ def test_run_writes_every_output(tmp_path):
     html = (out / "recording.html").read_text()
     assert "meshcat" in html.lower() and len(html) > 100_000
     dot = (out / "diagram.dot").read_text()
-    for block in ("hydrodynamics", "thrusters", "thrust_allocator", "sensors", "auvms_plant", "ocean_current"):
+    for block in ("hydrodynamics", "thrusters", "thrust_allocation", "thrust_to_generalized_force", "sensors", "auvms_plant", "ocean_current"):
         assert block in dot
     assert load_scenario(str(out / "scenario.yaml")).seed == 3
 

@@ -37,7 +37,7 @@ def test_overview_edges_are_the_diagrams_connections(sim):
     assert not any(name.startswith("log_") for name in shown)
     # The diagnostics multiplexer and its hold feed only a logger: hidden with it.
     assert "diagnostics" not in shown and "diagnostics_hold" not in shown
-    assert {"auvms_plant", "hydrodynamics", "thrust_allocator", "fuzzy_pid", "redundancy_resolution"} <= shown
+    assert {"auvms_plant", "hydrodynamics", "thrusters", "fuzzy_pid", "redundancy_resolution"} <= shown
 
 
 def test_overview_lists_only_wired_plant_ports(sim):

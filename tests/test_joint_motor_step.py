@@ -11,8 +11,12 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from auvms_drake.planar.joint_motors import JointMotors
+from pydrake.systems.framework import DiagramBuilder
+
+from auvms_drake.diagram import ARM_JOINTS
+from auvms_drake.planar.plant import add_auvms_plant
 from auvms_drake.scenario import JointMotorConfig, Scenario
+from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
 
 PERIOD = Scenario().control_period  # 10 ms, the latch of the motor drivers
 T = JointMotorConfig().time_constant  # 20 ms
@@ -21,8 +25,24 @@ STEP_AT = 0.0234  # between the samples at 20 ms and 30 ms
 COMMAND = [5.0, -25.0]  # the second is beyond its 10 N m limit
 
 
+def _planar_selection():
+    builder = DiagramBuilder()
+    plant, _ = add_auvms_plant(builder)
+    return joint_selection(plant, ARM_JOINTS)
+
+
+def test_selection_puts_each_motor_on_its_joints_velocity():
+    # q = [x, y, psi, th1, th2]: the arm's motors act on entries 3 and 4 only.
+    np.testing.assert_array_equal(_planar_selection(), [[0, 0], [0, 0], [0, 0], [1, 0], [0, 1]])
+    builder = DiagramBuilder()
+    plant, _ = add_auvms_plant(builder)
+    with pytest.raises(ValueError, match="no joint named 'elbow'"):
+        joint_selection(plant, ["th1", "elbow"])
+
+
 def _step_response(period, sample_times):
-    motors = JointMotors(JointMotorConfig(), period)
+    cfg = JointMotorConfig()
+    motors = JointMotors(cfg.max_torque, cfg.time_constant, period, selection=_planar_selection())
     simulator = Simulator(motors)
     simulator.get_mutable_integrator().set_target_accuracy(1e-10)
     context = simulator.get_mutable_context()

@@ -23,7 +23,8 @@ from auvms_drake.vehicle.current import GaussMarkovCurrent3D, OceanCurrent3D
 from auvms_drake.vehicle.disturbance import BodyWrench, WorldWrench, constant_world_wrench
 from auvms_drake.vehicle.model import add_bluerov2_heavy_alpha, default_positions, level_trim
 from auvms_drake.vehicle.sensors import StateSensorConfig, StateSensors
-from auvms_drake.vehicle.thruster_layout import allocate, allocation_matrix, allocation_pseudo_inverse
+from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
+from auvms_drake.vehicle.thruster_layout import allocate, allocation_matrix, allocation_pseudo_inverse, wrench_axis_indices
 from auvms_drake.vehicle.thrusters import Thrusters
 
 H = 1.0 / math.sqrt(2.0)
@@ -463,3 +464,91 @@ def test_open_loop_bluerov2_at_rest_stays_at_rest_with_trim_and_hold_torques():
         sim.simulator.AdvanceTo(1.0)
         v = sim.plant.GetVelocities(sim.plant_context())
         np.testing.assert_allclose(v, 0.0, atol=1e-9)
+
+
+# ---------------------------------------------------------------- options the planar AUVMS uses
+# (a thruster block on some wrench axes and without Propeller, per-channel sensor time
+# constants, joint motors with a generalized-force selection)
+
+
+def test_wrench_axes_command_the_named_components_and_zero_the_others(plant):
+    """Commanding [X, Z, N] equals commanding the full wrench with Y = K = M = 0."""
+    units = rov.thrusters(time_constant=0.0)
+    axes = ("X", "Z", "N")
+    assert wrench_axis_indices(axes) == [0, 2, 5]
+    some = Thrusters(plant, units, wrench_axes=axes)
+    full = Thrusters(plant, units)
+    c_some, c_full = some.CreateDefaultContext(), full.CreateDefaultContext()
+    assert some.GetInputPort("wrench_B").size() == 3
+    B = allocation_matrix(units)
+    for w3 in ([20.0, -15.0, 3.0], [300.0, 50.0, 10.0]):  # feasible, then scaled down
+        w6 = np.zeros(6)
+        w6[[0, 2, 5]] = w3
+        some.GetInputPort("wrench_B").FixValue(c_some, w3)
+        full.GetInputPort("wrench_B").FixValue(c_full, w6)
+        f = some.GetOutputPort("thrust_command_saturated").Eval(c_some)
+        np.testing.assert_allclose(f, full.GetOutputPort("thrust_command_saturated").Eval(c_full), atol=1e-12)
+        s = some.GetOutputPort("saturation_scale").Eval(c_some)[0]
+        np.testing.assert_allclose(B @ f, s * w6, atol=1e-9)  # delivered: the request, scaled
+    with pytest.raises(ValueError, match="wrench axes"):
+        Thrusters(plant, units, wrench_axes=("X", "W"))
+
+
+def test_thrusters_without_propellers_need_no_plant_and_lag_the_allocation():
+    units = [t for t in rov.thrusters(time_constant=0.2)]
+    block = Thrusters(None, units, propellers=False)
+    names = {block.get_input_port(i).get_name() for i in range(block.num_input_ports())}
+    outputs = {block.get_output_port(i).get_name() for i in range(block.num_output_ports())}
+    assert names == {"wrench_B"} and "spatial_forces" not in outputs and "thrust" in outputs
+    sim = Simulator(block)
+    sim.get_mutable_integrator().set_target_accuracy(1e-10)
+    ctx = sim.get_mutable_context()
+    block.GetInputPort("wrench_B").FixValue(ctx, [30.0, 0.0, 20.0, 0.0, 0.0, 2.0])
+    f_cmd = block.GetOutputPort("thrust_command_saturated").Eval(ctx).copy()
+    sim.AdvanceTo(0.3)
+    np.testing.assert_allclose(block.GetOutputPort("thrust").Eval(ctx), f_cmd * (1 - math.exp(-0.3 / 0.2)), atol=1e-7)
+
+
+def test_per_channel_sensor_time_constants(plant):
+    nq, nv = plant.num_positions(), plant.num_velocities()
+    Tq = np.linspace(0.01, 0.05, nq)
+    Tv = np.linspace(0.02, 0.08, nv)
+    x0 = np.concatenate([default_positions(plant), np.zeros(nv)])
+    x1 = x0.copy()
+    x1[4:nq] += np.linspace(-1.0, 1.0, nq - 4)  # the quaternion stays: its lag renormalises
+    x1[nq:] = np.linspace(-0.5, 0.5, nv)
+    cfg = StateSensorConfig(noise_enabled=False, time_constants_q=Tq.tolist(), time_constants_v=Tv.tolist())
+    builder = DiagramBuilder()
+    sensors = builder.AddSystem(StateSensors(plant, cfg))
+    src = builder.AddSystem(ConstantVectorSource(x1))
+    builder.Connect(src.get_output_port(), sensors.GetInputPort("state"))
+    diagram = builder.Build()
+    sim = Simulator(diagram)
+    sim.get_mutable_integrator().set_target_accuracy(1e-10)
+    sensors.set_initial_state(sim.get_mutable_context(), x0)
+    sctx = sensors.GetMyContextFromRoot(sim.get_context())
+    t = 0.03
+    sim.AdvanceTo(t)
+    q = sensors.GetOutputPort("q_measured").Eval(sctx)
+    v = sensors.GetOutputPort("v_measured").Eval(sctx)
+    np.testing.assert_allclose(q[4:], (x1[:nq] + (x0[:nq] - x1[:nq]) * np.exp(-t / Tq))[4:], atol=1e-7)
+    np.testing.assert_allclose(v, x1[nq:] + (x0[nq:] - x1[nq:]) * np.exp(-t / Tv), atol=1e-7)
+    with pytest.raises(ValueError, match=f"time_constants_v must have {nv} values"):
+        StateSensors(plant, StateSensorConfig(time_constants_v=[0.01]))
+
+
+def test_joint_motors_with_a_selection_on_the_3d_plant(plant):
+    """The selection puts each motor's torque on its joint's velocity index; the limit holds."""
+    joints = [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()][:2]
+    S = joint_selection(plant, joints)
+    expected = np.zeros((plant.num_velocities(), 2))
+    for j, name in enumerate(joints):
+        expected[plant.GetJointByName(name).velocity_start(), j] = 1.0
+    np.testing.assert_array_equal(S, expected)
+    motors = JointMotors([5.0, 3.0], 0.0, None, selection=S)
+    ctx = motors.CreateDefaultContext()
+    motors.GetInputPort("torque_command").FixValue(ctx, [2.0, -7.0])
+    np.testing.assert_array_equal(motors.GetOutputPort("torque").Eval(ctx), [2.0, -3.0])
+    np.testing.assert_array_equal(motors.GetOutputPort("generalized_force").Eval(ctx), S @ [2.0, -3.0])
+    with pytest.raises(ValueError, match="velocities, expected 1"):
+        joint_selection(plant, ["bluerov2"])  # the floating base: 6 velocities

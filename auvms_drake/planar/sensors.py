@@ -1,13 +1,18 @@
-"""Sensors: the measured configuration and velocity.
+"""The planar AUVMS's sensors: the general StateSensors (vehicle/sensors.py) with the
+scenario's per-channel lists.
 
     T_i y_i' = x_i - y_i                 (first-order sensor dynamics per channel)
     z[k]     = y(t_k) + sigma .* n[k]    (n[k] ~ N(0, I), held for one sample period)
 
-on the plant state x = [q; v] (channels [x, y, psi, th1, th2] and their rates). The noise
-comes from a Drake RandomSource, seeded through the diagram's random context, so one seed
-gives one run. The true state stays available on `state_true`.
+on the plant state x = [q; v] = [x, y, psi, th1, th2] and their rates. The general block
+would size sigma from the joint kinds (prismatic x, y: position; revolute psi: joint angle);
+the planar scenario gives every channel instead (`SensorConfig`: heading 1 mrad, encoders
+0.1 mrad), so `planar_sensor_config` passes its lists through as per-channel overrides. The
+noise is the general block's single RandomSource of nq + nv = 10 standard normals per sample,
+scaled and added channel by channel: the same draws and the same sums as the planar block it
+replaced (one 10-wide Adder), so seeded runs are unchanged.
 
-Block `Sensors` (Diagram of C++ blocks):
+Block (vehicle.sensors.StateSensors, named "sensors"):
     input  state (10)        true plant [q; v]
     output q_measured (5)    m, m, rad, rad, rad
     output v_measured (5)    m/s, m/s, rad/s, rad/s, rad/s
@@ -16,51 +21,23 @@ Block `Sensors` (Diagram of C++ blocks):
 
 from __future__ import annotations
 
-import numpy as np
-from pydrake.common import RandomDistribution
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import (
-    Adder,
-    Demultiplexer,
-    FirstOrderLowPassFilter,
-    Gain,
-    PassThrough,
-    RandomSource,
-)
-
 from auvms_drake.scenario import SensorConfig
+from auvms_drake.vehicle.sensors import StateSensorConfig, StateSensors
 
 
-def Sensors(cfg: SensorConfig):
-    """The sensor block; see the module docstring for its ports."""
-    builder = DiagramBuilder()
-    truth = builder.AddSystem(PassThrough(10))
-    truth.set_name("state_true")
-    if cfg.dynamics_enabled:
-        lag = builder.AddSystem(FirstOrderLowPassFilter(np.array(cfg.time_constant_q + cfg.time_constant_v)))
-    else:
-        lag = builder.AddSystem(PassThrough(10))
-    lag.set_name("sensor_dynamics")
-    builder.Connect(truth.get_output_port(), lag.get_input_port())
-    measured = lag.get_output_port()
-    if cfg.noise_enabled:
-        noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, 10, cfg.sample_period))
-        noise.set_name("sensor_noise")
-        scale = builder.AddSystem(Gain(np.array(cfg.noise_std_q + cfg.noise_std_v)))
-        scale.set_name("noise_std")
-        add = builder.AddSystem(Adder(2, 10))
-        add.set_name("add_noise")
-        builder.Connect(noise.get_output_port(), scale.get_input_port())
-        builder.Connect(measured, add.get_input_port(0))
-        builder.Connect(scale.get_output_port(), add.get_input_port(1))
-        measured = add.get_output_port()
-    split = builder.AddSystem(Demultiplexer([5, 5]))
-    split.set_name("split_q_v")
-    builder.Connect(measured, split.get_input_port())
-    builder.ExportInput(truth.get_input_port(), "state")
-    builder.ExportOutput(split.get_output_port(0), "q_measured")
-    builder.ExportOutput(split.get_output_port(1), "v_measured")
-    builder.ExportOutput(truth.get_output_port(), "state_true")
-    diagram = builder.Build()
-    diagram.set_name("sensors")
-    return diagram
+def planar_sensor_config(cfg: SensorConfig) -> StateSensorConfig:
+    """The general sensor configuration with the planar scenario's per-channel values."""
+    return StateSensorConfig(
+        dynamics_enabled=cfg.dynamics_enabled,
+        noise_enabled=cfg.noise_enabled,
+        time_constants_q=list(cfg.time_constant_q),
+        time_constants_v=list(cfg.time_constant_v),
+        noise_std_q=list(cfg.noise_std_q),
+        noise_std_v=list(cfg.noise_std_v),
+        sample_period=cfg.sample_period,
+    )
+
+
+def Sensors(plant, cfg: SensorConfig):
+    """The sensor block of the planar plant; ports in the module docstring."""
+    return StateSensors(plant, planar_sensor_config(cfg))

@@ -1,71 +1,67 @@
-"""Thrusters: allocation, limits, first-order dynamics, and the force on the hull.
+"""The planar AUVMS's thrusters: the general thruster block (vehicle/thrusters.py) on four
+poses in the hull's plane, and the planar map of their thrust to the generalized force.
 
-Block `ThrustAllocator` (Diagram: a Python LeafSystem `thrust_allocation`, a pure
-function of its input, and a C++ Demultiplexer):
-    input  body_wrench_B (3)     desired [X, Y, N] on the hull, N and N m, frame B; a held
-                                 (sampled) or constant signal, so the allocation is
-                                 computed once per sample and cached in between
-    output thrust_command (4)    per-thruster thrust, N (allocation.py)
-    output saturation_scale (1)  1 when feasible, < 1 when the wrench was scaled down
+A scenario thruster (`scenario.Thruster`: position [x, y]_B, axis angle alpha from the hull's
+x axis) is the general `vehicle.Thruster` on body "hull" at p_BoT_B = [x, y, 0] with axis
+[cos alpha, sin alpha, 0], the symmetric limit max_thrust both ways and the common lag. Its
+column of the general allocation matrix is [cos a, sin a, 0, 0, 0, x sin a - y cos a]: only
+X, Y and N act, so the hull is commanded with wrench_axes ("X", "Y", "N") and the planar
+matrix (docs/modeling.md, section 6) is rows X, Y, N of the general one.
 
-Block `Thrusters` (Diagram of C++ blocks):
-    input  thrust_command (4)    N
-    input  state (10)            plant [q; v] (the heading rotates B into W)
-    output thrust (4)            actual thrusts: the command through the lag
-                                 T f' = f_cmd - f   (T = 0: no lag); the allocator keeps
-                                 |f_cmd| <= max_thrust
-    output generalized_force (5) [R(psi) (B f)_xy; (B f)_N; 0; 0] on [x, y, psi, th1, th2]
+The thrust reaches the plant as a generalized force, not through Drake's Propeller: the
+hand-expanded hydrodynamics fast path (water.implementation planar_fast) takes the sum of
+every other generalized force on one input, and the closed form below is one C++
+SymbolicVectorSystem (tested equal to Propeller's spatial forces mapped by the plant's
+Jacobian, tests/test_actuators_and_sensors.py).
+
+Block `Thrusters` (vehicle.thrusters.Thrusters, wrench_axes X, Y, N, no propellers):
+    input  wrench_B (3)                 desired [X, Y, N] on the hull, N and N m, frame B
+    output thrust_command_saturated (4) the allocation, within +/- max_thrust, N
+    output saturation_scale (1)         1 when feasible, < 1 when the wrench was scaled down
+    output thrust (4)                   delivered thrusts through the lag T f' = f_cmd - f
+
+Block `ThrustGeneralizedForce` (a C++ symbolic block):
+    input  state (10)                   plant [q; v] (the heading rotates B into W)
+    input  thrust (4)                   N
+    output generalized_force (5)        [R(psi) (B f)_xy; (B f)_N; 0; 0] on [x, y, psi, th1, th2]
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Demultiplexer, FirstOrderLowPassFilter, PassThrough
 
-from auvms_drake.planar.allocation import allocate, allocation_matrix
-from auvms_drake.scenario import ThrusterConfig
 from auvms_drake.control.symbolic_block import symbolic_block
+from auvms_drake.scenario import ThrusterConfig
+from auvms_drake.vehicle.thruster_layout import Thruster, allocation_matrix, wrench_axis_indices
+from auvms_drake.vehicle.thrusters import Thrusters as GeneralThrusters
+
+HULL = "hull"
+PLANAR_WRENCH_AXES = ("X", "Y", "N")
 
 
-class ThrustAllocation(LeafSystem):
-    """The allocation as one output [f (n), saturation scale]: one Python call per sample.
-
-    The output depends on the input port alone (not on time or state), so Drake keeps it
-    cached while the held command does not change: the integrator's stages between
-    samples cost no Python call.
-    """
-
-    def __init__(self, cfg: ThrusterConfig):
-        super().__init__()
-        self._B_pinv = np.linalg.pinv(allocation_matrix(cfg.units)).tolist()
-        self._max = cfg.max_thrust
-        self._wrench = self.DeclareVectorInputPort("body_wrench_B", 3)
-        self.DeclareVectorOutputPort(
-            "allocation", len(cfg.units) + 1, self._allocate, prerequisites_of_calc={self._wrench.ticket()}
-        )
-
-    def _allocate(self, context, output):
-        thrusts, scale = allocate(self._B_pinv, self._wrench.Eval(context).tolist(), self._max)
-        output.SetFromVector([*thrusts, scale])
+def planar_thrusters(cfg: ThrusterConfig) -> list[Thruster]:
+    """The scenario's thrusters as general thrusters on the hull."""
+    units = []
+    for i, unit in enumerate(cfg.units):
+        x, y = unit.position_B
+        a = math.radians(unit.direction_deg)
+        units.append(Thruster(
+            name=f"t{i + 1}", body=HULL, p_BoT_B=[x, y, 0.0], axis_B=[math.cos(a), math.sin(a), 0.0],
+            max_forward=cfg.max_thrust, max_reverse=cfg.max_thrust, time_constant=cfg.time_constant,
+        ))
+    return units
 
 
-def ThrustAllocator(cfg: ThrusterConfig):
-    """The allocator block; see the module docstring for its ports."""
-    n = len(cfg.units)
-    builder = DiagramBuilder()
-    allocation = builder.AddSystem(ThrustAllocation(cfg))
-    allocation.set_name("thrust_allocation")
-    # A C++ split into the two named outputs: cheaper than a second Python output port.
-    split = builder.AddSystem(Demultiplexer([n, 1]))
-    split.set_name("split_thrusts_and_scale")
-    builder.Connect(allocation.get_output_port(), split.get_input_port())
-    builder.ExportInput(allocation.get_input_port(), "body_wrench_B")
-    builder.ExportOutput(split.get_output_port(0), "thrust_command")
-    builder.ExportOutput(split.get_output_port(1), "saturation_scale")
-    diagram = builder.Build()
-    diagram.set_name("thrust_allocator")
-    return diagram
+def planar_allocation_matrix(cfg: ThrusterConfig) -> np.ndarray:
+    """B (3 x n) on [X, Y, N]: rows X, Y, N of the general allocation matrix."""
+    return allocation_matrix(planar_thrusters(cfg))[wrench_axis_indices(PLANAR_WRENCH_AXES)]
+
+
+def Thrusters(cfg: ThrusterConfig):
+    """The thruster block of the planar hull; ports in the module docstring."""
+    return GeneralThrusters(None, planar_thrusters(cfg), command="wrench", wrench_axes=PLANAR_WRENCH_AXES, propellers=False)
 
 
 def thrust_generalized_force(psi, thrusts, B):
@@ -77,31 +73,12 @@ def thrust_generalized_force(psi, thrusts, B):
     return [c * X - s * Y, s * X + c * Y, N, 0.0 * N, 0.0 * N]
 
 
-def Thrusters(cfg: ThrusterConfig):
-    """The thruster block; see the module docstring for its ports."""
-    n = len(cfg.units)
-    B = allocation_matrix(cfg.units)
-    builder = DiagramBuilder()
-    # No saturation block: the allocator never commands more than max_thrust, and a C++
-    # Saturation here would be re-evaluated at every integrator stage.
-    if cfg.time_constant > 0:
-        lag = builder.AddSystem(FirstOrderLowPassFilter(cfg.time_constant, n))
-    else:
-        lag = builder.AddSystem(PassThrough(n))
-    lag.set_name("thruster_dynamics")
-    to_force = builder.AddSystem(
-        symbolic_block(
-            "thrust_to_generalized_force",
-            [("state", 10, (2,)), ("thrust", n)],  # the heading psi is entry 2 of the state
-            "generalized_force",
-            lambda psi, f: thrust_generalized_force(psi[0], f, B),
-        )
+def ThrustGeneralizedForce(cfg: ThrusterConfig):
+    """The planar map thrust -> generalized force; ports in the module docstring."""
+    B = planar_allocation_matrix(cfg)
+    return symbolic_block(
+        "thrust_to_generalized_force",
+        [("state", 10, (2,)), ("thrust", len(cfg.units))],  # the heading psi is entry 2 of the state
+        "generalized_force",
+        lambda psi, f: thrust_generalized_force(psi[0], f, B),
     )
-    builder.Connect(lag.get_output_port(), to_force.GetInputPort("thrust"))
-    builder.ExportInput(lag.get_input_port(), "thrust_command")
-    builder.ExportInput(to_force.GetInputPort("state"), "state")
-    builder.ExportOutput(lag.get_output_port(), "thrust")
-    builder.ExportOutput(to_force.get_output_port(), "generalized_force")
-    diagram = builder.Build()
-    diagram.set_name("thrusters")
-    return diagram

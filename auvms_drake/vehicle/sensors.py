@@ -25,7 +25,13 @@ Noise levels by channel kind (StateSensorConfig), from each joint's type:
     planar               q: position, position, attitude;               v: linear, linear, angular
     revolute, screw, universal:  joint_angle / joint_rate;  prismatic: position / linear_rate
     ball_rpy             q: attitude x3;  v: angular_rate x3
-or given per channel (noise_std_q, noise_std_v, nq and nv values).
+or given per channel (noise_std_q, noise_std_v, nq and nv values). The lag's time constants
+are time_constant_q on every q channel and time_constant_v on every v channel, or given per
+channel (time_constants_q, time_constants_v).
+
+The noise is one RandomSource of nq + nv standard normals per sample, scaled by
+[sigma_q; sigma_v]: the draws depend only on the seed, nq + nv and the sample period. The
+planar AUVMS (planar/sensors.py) is this block with its per-channel lists.
 
 Block `StateSensors` (Diagram: C++ blocks, plus one Python LeafSystem when the plant has a
 quaternion):
@@ -76,6 +82,8 @@ class StateSensorConfig:
     noise_std_q: typing.List[float] = dc.field(default_factory=list)  # nq values overrides the kinds
     noise_std_v: typing.List[float] = dc.field(default_factory=list)  # nv values
     sample_period: float = 0.01
+    time_constants_q: typing.List[float] = dc.field(default_factory=list)  # nq values override time_constant_q
+    time_constants_v: typing.List[float] = dc.field(default_factory=list)  # nv values override time_constant_v
 
 
 # joint type -> (kinds of its q entries, kinds of its v entries); "quat" is the 4-slot block
@@ -195,9 +203,10 @@ class StateSensors(Diagram):
         truth = builder.AddSystem(PassThrough(n))
         truth.set_name("state_true")
         if cfg.dynamics_enabled:
-            tc = np.concatenate([np.full(nq, float(cfg.time_constant_q)), np.full(nv, float(cfg.time_constant_v))])
+            tc = np.concatenate([channel_time_constants(cfg.time_constant_q, cfg.time_constants_q, nq, "time_constants_q"),
+                                 channel_time_constants(cfg.time_constant_v, cfg.time_constants_v, nv, "time_constants_v")])
             if not (tc > 0).all():
-                raise ValueError(f"sensor time constants must be > 0, got {cfg.time_constant_q!r}, {cfg.time_constant_v!r}")
+                raise ValueError(f"sensor time constants must be > 0, got {tc.tolist()}")
             lag = builder.AddSystem(FirstOrderLowPassFilter(tc))
         else:
             lag = builder.AddSystem(PassThrough(n))
@@ -248,6 +257,13 @@ class StateSensors(Diagram):
         """Starts the lag at x0 (usually the plant's initial [q; v]); no-op without a lag."""
         if self._lag is not None:
             self._lag.set_initial_output_value(self._lag.GetMyMutableContextFromRoot(root_context), np.asarray(x0, dtype=float))
+
+
+def channel_time_constants(common, per_channel, n, where):
+    """The lag's n time constants: the per-channel list when given, else `common` on each."""
+    if len(per_channel):
+        return _sized(per_channel, n, where)
+    return np.full(n, float(common))
 
 
 def _sized(values, n, where):

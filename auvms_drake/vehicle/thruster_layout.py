@@ -19,8 +19,8 @@ vector is scaled by
 
 so every thruster is within its limit and the delivered wrench B (s f) = s w keeps the
 direction of the request (when w is in the range of B; otherwise of its projection B pinv(B) w).
-The scale s is reported (1 = no saturation). This generalizes the planar
-auvms_drake/planar/allocation.py to n thrusters and asymmetric limits. It is not the largest
+The scale s is reported (1 = no saturation). The planar AUVMS's four thrusters use it too
+(auvms_drake/planar/thrusters.py: poses in the hull's plane, wrench axes X, Y, N). It is not the largest
 feasible wrench in that direction: pinv ignores the null space of B, which a QP
 (min |B f - w|^2 + eps |f|^2 subject to -rev <= f <= fwd, or max s subject to B f = s w)
 could use to shift load onto stronger (forward) directions. The QP would give more authority
@@ -32,11 +32,24 @@ from __future__ import annotations
 
 import dataclasses as dc
 import math
+import operator
 
 import numpy as np
 
 # Fossen [f; m] <-> Drake [m; f]: the permutation is its own inverse.
 _SWAP = (3, 4, 5, 0, 1, 2)
+
+# The names of the six body-wrench components in Fossen's order (rows of B).
+WRENCH_AXES = ("X", "Y", "Z", "K", "M", "N")
+
+
+def wrench_axis_indices(axes) -> list[int]:
+    """Row indices of B for the named wrench components, e.g. ("X", "Y", "N") -> [0, 1, 5]."""
+    axes = list(axes)
+    unknown = [a for a in axes if a not in WRENCH_AXES]
+    if unknown or not axes or len(set(axes)) != len(axes):
+        raise ValueError(f"wrench axes must be distinct names from {WRENCH_AXES}, got {axes}")
+    return [WRENCH_AXES.index(a) for a in axes]
 
 
 @dc.dataclass
@@ -102,8 +115,22 @@ def allocation_matrix(thrusters) -> np.ndarray:
 
 
 def allocation_pseudo_inverse(B) -> np.ndarray:
-    """pinv(B) (n x 6), the minimum-norm right inverse when B has rank 6."""
-    return np.linalg.pinv(np.asarray(B, dtype=float))
+    """pinv(B) (n x 6), the minimum-norm right inverse when B has rank 6.
+
+    Rows of B that are exactly zero (wrench components no thruster produces, e.g. heave,
+    roll and pitch of four thrusters in a hull's plane) are left out of the SVD and get
+    exactly zero columns: pinv([B_r; 0]) = [pinv(B_r), 0] holds exactly in real arithmetic,
+    and leaving them out keeps rounding noise of the SVD off those columns (the planar
+    vehicle's allocation is then bit for bit the pinv of its 3 x n matrix).
+    """
+    B = np.asarray(B, dtype=float)
+    acting = np.flatnonzero(np.any(B != 0.0, axis=1))
+    if len(acting) == B.shape[0]:
+        return np.linalg.pinv(B)
+    B_pinv = np.zeros((B.shape[1], B.shape[0]))
+    if len(acting):
+        B_pinv[:, acting] = np.linalg.pinv(B[acting])
+    return B_pinv
 
 
 def saturation_scale(f, max_forward, max_reverse) -> float:
@@ -121,16 +148,24 @@ def allocate(B_pinv, wrench_B, max_forward, max_reverse):
     """(thrusts, scale) for a requested body wrench [X, Y, Z, K, M, N] (N, N m, about Bo in B).
 
     thrusts = s pinv(B) w with s = saturation_scale(...); plain float math since it runs at
-    every control sample. B_pinv: n x 6 (array or nested lists); limits: n values each.
+    every control sample. B_pinv: n x m (array or nested lists) for a wrench of m components
+    (6, or the columns of pinv(B) for the components a vehicle commands, `WRENCH_AXES`);
+    limits: n values each.
     """
     rows = B_pinv.tolist() if hasattr(B_pinv, "tolist") else B_pinv
-    w = [float(x) for x in wrench_B]
-    f = [sum(r[j] * w[j] for j in range(6)) for r in rows]
+    f, s = allocate_floats(rows, [float(x) for x in wrench_B], max_forward, max_reverse)
+    return np.array(f), s
+
+
+def allocate_floats(rows, w, max_forward, max_reverse):
+    """`allocate` on plain lists, returning a list: the per-sample path of the Drake block
+    (no array is made). rows: pinv(B) as nested lists; w: floats."""
+    f = [sum(map(operator.mul, r, w)) for r in rows]
     s = saturation_scale(f, max_forward, max_reverse)
     if s < 1.0:
         # clipping removes only rounding: after scaling the binding thruster sits at its limit
         f = [min(max(x * s, -down), up) for x, up, down in zip(f, max_forward, max_reverse)]
-    return np.array(f), s
+    return f, s
 
 
 def frame_with_z_along(axis_B) -> np.ndarray:

@@ -1,30 +1,40 @@
 """Thrusters on any MultibodyPlant: allocation, limits, first-order lag, Drake's Propeller.
 
 Each thruster (thruster_layout.Thruster) is a pose on a named body: the thrust point T at
-p_BoT_B and the forward axis d. Drake's C++ `Propeller` applies the thrust: a frame P on B
+p_BoT_B and the forward axis d. Drake's C++ `Propeller` applies the thrust (propellers=True): a frame P on B
 with X_BP = (R_BP, p_BoT_B), R_BP's z column = d, PropellerInfo(body_index, X_BP,
 thrust_ratio = 1, moment_ratio), so a command of f newtons gives the spatial force
 [moment_ratio f d; f d] at T, rotated into W with the body pose (Propeller reads the plant's
 `body_poses` port). The chain, all C++ except the allocation:
 
-    wrench_B (6) -> ThrustAllocation -> thrust_command_saturated
-    thrust_command (n) ------------------^   (one of the two, chosen at construction)
-         -> Saturation [-f_rev_i, +f_fwd_i] -> FirstOrderLowPassFilter T_i -> Propeller
+    wrench_B (6, or the named axes) -> ThrustAllocation ----------------+
+    thrust_command (n) -> Saturation [-f_rev_i, +f_fwd_i] --------------+-> thrust_command_saturated
+         (one of the two, chosen at construction)
+         -> FirstOrderLowPassFilter T_i -> Propeller
 
-The saturation is a no-op after the allocation (which already respects every limit); it
-guards the direct per-thruster input. A first-order lag of a command inside the limits stays
+The allocation already respects every limit, so the wrench path has no Saturation (a C++
+Saturation is re-evaluated at every integrator stage, ~1 us each, for nothing); it guards
+the direct per-thruster input. A first-order lag of a command inside the limits stays
 inside them, so the delivered thrust never exceeds a limit either.
+
+A vehicle that commands only some wrench components names them (wrench_axes, e.g.
+("X", "Y", "N") for a hull in the horizontal plane: the input is [X, Y, N] and the other
+components are requested as zero). propellers=False leaves Propeller out, for a plant that
+takes the thrust as a generalized force computed elsewhere (the planar AUVMS:
+planar/thrusters.py); the block then needs no plant.
 
 Block `Thrusters` (Diagram):
     input  wrench_B (6)           command="wrench": requested wrench on the carrying body
-                                  [X, Y, Z, K, M, N] (N, N m), about Bo, in B (Fossen order)
+                                  [X, Y, Z, K, M, N] (N, N m), about Bo, in B (Fossen order);
+                                  the wrench_axes components only, when given
     input  thrust_command (n)     command="thrust": per-thruster thrust command, N (open loop)
-    input  body_poses (abstract)  the plant's body_poses output
+    input  body_poses (abstract)  the plant's body_poses output (propellers=True)
     output thrust_command_saturated (n)  the command after allocation/saturation, N
     output saturation_scale (1)   command="wrench" only: 1 when feasible, < 1 when scaled down
     output thrust (n)             delivered thrusts f (the lag's state), N
-    output spatial_forces (abstract)  list of ExternallyAppliedSpatialForce, to the plant's
-                                  applied_spatial_force (through a multiplexer if shared)
+    output spatial_forces (abstract)  propellers=True: list of ExternallyAppliedSpatialForce,
+                                  to the plant's applied_spatial_force (through a
+                                  multiplexer if shared)
 """
 
 from __future__ import annotations
@@ -36,10 +46,11 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Demultiplexer, FirstOrderLowPassFilter, PassThrough, Saturation
 
 from auvms_drake.vehicle.thruster_layout import (
-    allocate,
+    allocate_floats,
     allocation_matrix,
     allocation_pseudo_inverse,
     frame_with_z_along,
+    wrench_axis_indices,
 )
 
 COMMAND_MODES = ("wrench", "thrust")
@@ -48,7 +59,8 @@ COMMAND_MODES = ("wrench", "thrust")
 class ThrustAllocation(LeafSystem):
     """Body wrench -> per-thruster thrusts by pinv(B) and direction-keeping scaling.
 
-    input  wrench_B (6)        [X, Y, Z, K, M, N] about Bo, in B (N, N m)
+    input  wrench_B (6)        [X, Y, Z, K, M, N] about Bo, in B (N, N m); with wrench_axes
+                               only those components (m = len(wrench_axes))
     output allocation (n + 1)  [f_1 .. f_n (N), scale]
 
     The output depends on the input alone. Drake caches it while a held (ZeroOrderHold)
@@ -58,16 +70,18 @@ class ThrustAllocation(LeafSystem):
     (a list comparison instead of the 6 x n product and the scaling).
     """
 
-    def __init__(self, thrusters):
+    def __init__(self, thrusters, wrench_axes=None):
         super().__init__()
         units = [t.validated() for t in thrusters]
         self.B = allocation_matrix(units)
-        self._B_pinv = allocation_pseudo_inverse(self.B).tolist()
+        axes = list(range(6)) if wrench_axes is None else wrench_axis_indices(wrench_axes)
+        # pinv(B) w for a w that is zero off `axes`: the columns of pinv(B) for those axes.
+        self._B_pinv = allocation_pseudo_inverse(self.B)[:, axes].tolist()
         self._fwd = [t.max_forward for t in units]
         self._rev = [t.max_reverse for t in units]
         self._last_wrench = None
         self._last_output = None
-        self._wrench = self.DeclareVectorInputPort("wrench_B", 6)
+        self._wrench = self.DeclareVectorInputPort("wrench_B", len(axes))
         self.DeclareVectorOutputPort(
             "allocation", len(units) + 1, self._calc, prerequisites_of_calc={self._wrench.ticket()}
         )
@@ -75,8 +89,9 @@ class ThrustAllocation(LeafSystem):
     def _calc(self, context, output):
         w = self._wrench.Eval(context).tolist()
         if w != self._last_wrench:
-            f, s = allocate(self._B_pinv, w, self._fwd, self._rev)
-            self._last_wrench, self._last_output = w, [*f.tolist(), s]
+            f, s = allocate_floats(self._B_pinv, w, self._fwd, self._rev)
+            f.append(s)
+            self._last_wrench, self._last_output = w, f
         output.SetFromVector(self._last_output)
 
 
@@ -92,8 +107,9 @@ def propeller_infos(plant, thrusters):
     return infos
 
 
-def Thrusters(plant, thrusters, command: str = "wrench"):
-    """The thruster block for `plant` (finalized); ports in the module docstring."""
+def Thrusters(plant, thrusters, command: str = "wrench", wrench_axes=None, propellers: bool = True):
+    """The thruster block for `plant` (finalized; None with propellers=False); ports in the
+    module docstring."""
     if command not in COMMAND_MODES:
         raise ValueError(f"thruster command must be one of {COMMAND_MODES}, got {command!r}")
     units = [t.validated() for t in thrusters]
@@ -107,7 +123,7 @@ def Thrusters(plant, thrusters, command: str = "wrench"):
     lower = np.array([-t.max_reverse for t in units])
     upper = np.array([t.max_forward for t in units])
     if command == "wrench":
-        allocation = builder.AddSystem(ThrustAllocation(units))
+        allocation = builder.AddSystem(ThrustAllocation(units, wrench_axes))
         allocation.set_name("thrust_allocation")
         split = builder.AddSystem(Demultiplexer([n, 1]))
         split.set_name("split_thrusts_and_scale")
@@ -116,14 +132,11 @@ def Thrusters(plant, thrusters, command: str = "wrench"):
         builder.ExportOutput(split.get_output_port(1), "saturation_scale")
         commanded = split.get_output_port(0)
     else:
-        entry = builder.AddSystem(PassThrough(n))
-        entry.set_name("thrust_command")
-        builder.ExportInput(entry.get_input_port(), "thrust_command")
-        commanded = entry.get_output_port()
-    limit = builder.AddSystem(Saturation(lower, upper))
-    limit.set_name("thrust_limits")
-    builder.Connect(commanded, limit.get_input_port())
-    builder.ExportOutput(limit.get_output_port(), "thrust_command_saturated")
+        limit = builder.AddSystem(Saturation(lower, upper))
+        limit.set_name("thrust_limits")
+        builder.ExportInput(limit.get_input_port(), "thrust_command")
+        commanded = limit.get_output_port()
+    builder.ExportOutput(commanded, "thrust_command_saturated")
     lags = [t.time_constant for t in units]
     if all(T > 0 for T in lags):
         lag = builder.AddSystem(FirstOrderLowPassFilter(np.array(lags)))
@@ -132,13 +145,14 @@ def Thrusters(plant, thrusters, command: str = "wrench"):
     else:
         raise ValueError(f"thruster time constants must be all > 0 or all 0, got {lags}")
     lag.set_name("thruster_dynamics")
-    builder.Connect(limit.get_output_port(), lag.get_input_port())
-    propellers = builder.AddSystem(Propeller(propeller_infos(plant, units)))
-    propellers.set_name("propellers")
-    builder.Connect(lag.get_output_port(), propellers.get_command_input_port())
-    builder.ExportInput(propellers.get_body_poses_input_port(), "body_poses")
+    builder.Connect(commanded, lag.get_input_port())
     builder.ExportOutput(lag.get_output_port(), "thrust")
-    builder.ExportOutput(propellers.get_spatial_forces_output_port(), "spatial_forces")
+    if propellers:
+        propeller = builder.AddSystem(Propeller(propeller_infos(plant, units)))
+        propeller.set_name("propellers")
+        builder.Connect(lag.get_output_port(), propeller.get_command_input_port())
+        builder.ExportInput(propeller.get_body_poses_input_port(), "body_poses")
+        builder.ExportOutput(propeller.get_spatial_forces_output_port(), "spatial_forces")
     diagram = builder.Build()
     diagram.set_name("thrusters")
     return diagram
