@@ -1,6 +1,7 @@
 """The water systems' speed-ups keep their results: one set of kinematics shared by Drag and
 AddedMass (memoized on the exact inputs), the floating base's bias acceleration skipped as
-zero, the bodies with added mass ordered first, the direct LAPACK solve.
+zero, the bodies with added mass ordered first, the direct LAPACK solve, buoyancy from the
+shared Jacobian (buoyancy.JacobianBuoyancy) instead of point masses on a private context.
 
 Each is compared with what it replaces, computed here: Drake's own per-body calls, systems
 with private kinematics, np.linalg.solve.
@@ -12,7 +13,9 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from test_water_3d import _arm_bodies, random_quaternion, shapes, vehicle_arm_urdf, yaw_joint_urdf
 
-from auvms_drake.water import AddedMass, Drag
+from auvms_drake.water import AddedMass, Buoyancy, Drag
+from auvms_drake.water.buoyancy import DisplacedWater, JacobianBuoyancy
+from auvms_drake.water.body import HydroBody
 from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies, water_body_order
 from auvms_drake.water.stacked import solve
 
@@ -116,3 +119,34 @@ def test_the_direct_solve_equals_numpy_linalg_solve(rng):
         A = rng.normal(size=(n, n)) + n * np.eye(n)
         b = rng.normal(size=n)
         np.testing.assert_array_equal(solve(A, b), np.linalg.solve(A, b))
+
+
+def test_buoyancy_from_the_shared_jacobian_equals_the_point_masses_on_a_private_context(rng):
+    """tau_B = J' P J (G f) on the kinematics Drag and AddedMass share, against Drake's gravity
+    pass over point masses rho V at the centres of buoyancy (DisplacedWater, a context of its
+    own), at random states, in still water and with an accelerating current (Froude-Krylov);
+    every centre of buoyancy off its body origin, so the moments count. The memo is keyed on
+    the state: evaluations interleaved with another state give the same values."""
+    plant = plant_of(vehicle_arm_urdf())
+    bodies = _arm_bodies(rng)
+    for b, p in zip(bodies, ([0.02, -0.01, 0.03], [0.12, 0.01, -0.02], [0.2, -0.02, 0.01])):
+        b.p_BoBc_B = np.array(p)
+    shared = BodyKinematics(plant, [body for _, body in water_body_order(resolve_bodies(plant, bodies))])
+    fast = JacobianBuoyancy(plant, shared, bodies)
+    reference = DisplacedWater(plant, bodies)
+    nq = plant.num_positions()
+    states = [random_state(rng, plant) for _ in range(4)]
+    for x in states + states[::-1]:
+        for a_c in (None, np.zeros(3), np.array([0.3, -0.5, 0.2])):
+            expected = reference.generalized_force(x[:nq], a_c)
+            np.testing.assert_allclose(fast.generalized_force(x, a_c), expected, rtol=1e-12, atol=1e-12)
+            assert np.abs(expected[:3]).max() > 1e-3  # a moment on the hull, not only a force
+    # the system uses it on a floating base covering every body with volume ...
+    assert Buoyancy(plant, bodies, kinematics=shared)._by_jacobian is not None
+    # ... and falls back to the point masses without a floating base or without the bodies
+    assert Buoyancy(plant, bodies)._by_jacobian is None
+    partial = BodyKinematics(plant, [plant.GetBodyByName("hull")])
+    assert Buoyancy(plant, bodies, kinematics=partial)._by_jacobian is None
+    yaw = plant_of(yaw_joint_urdf(10.0, 1.0))
+    hull = HydroBody("hull", volume=0.01, p_BoBc_B=[0.1, 0.0, 0.0])
+    assert not JacobianBuoyancy.applies(yaw, BodyKinematics(yaw, [yaw.GetBodyByName("hull")]), [hull])

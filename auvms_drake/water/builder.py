@@ -108,10 +108,12 @@ def add_water(builder, plant, bodies: list[HydroBody], *, rho=WATER_DENSITY, cur
     terms = []
     # Drag and AddedMass share one set of kinematics (bodies with added mass first): the
     # Jacobians and relative twists are taken once per state.
+    # Buoyancy takes J from the same kinematics when it covers every body with volume
+    # (buoyancy.JacobianBuoyancy; a body with volume alone is not added for it).
     needed = [(b, body) for b, body in resolve_bodies(plant, bodies) if b.added_mass.any() or not StackedDrag([b]).empty]
     kinematics = BodyKinematics(plant, [body for _, body in water_body_order(needed)]) if needed else None
     if any(b.volume > 0 for b in validated):
-        buoyancy = builder.AddNamedSystem(f"{name}_buoyancy", Buoyancy(plant, bodies, rho))
+        buoyancy = builder.AddNamedSystem(f"{name}_buoyancy", Buoyancy(plant, bodies, rho, kinematics))
         builder.Connect(state, buoyancy.GetInputPort("state"))
         if acceleration is not None:
             builder.Connect(acceleration, buoyancy.GetInputPort("current_acceleration_W"))

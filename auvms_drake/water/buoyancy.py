@@ -13,6 +13,15 @@ gradient of the accelerating water adds the Froude-Krylov force rho V_i a_c at B
 displaced water's own inertia); with it a neutrally buoyant body moves with the water.
 Whole bodies only: the buoyancy of a body crossing the free surface is not modelled.
 
+With a floating base and a BodyKinematics shared with Drag and AddedMass (add_water gives
+one) that covers every body with volume, the same tau_B is computed from that
+kinematics' Jacobian instead (`JacobianBuoyancy`): J_i G = [0; R_BiW] for the floating
+base's translational velocities G, so the stacked body-frame buoyant wrenches are
+W = P J (G f_W) with P a constant block matrix ([rho V_i S(p_BoBc); rho V_i I] on the
+linear part) and tau_B = J' W: three products on a Jacobian the other water systems take at
+the same state anyway, instead of a second private context's kinematics and gravity pass
+(tests/test_water_fast_paths.py: equal to the point-mass path).
+
 Block `Buoyancy` (Python LeafSystem, direct feedthrough):
     input  state (nq + nv)                       the plant's [q; v] (only q is used)
     input  current_acceleration_W (3, optional)  water acceleration in W, m/s^2; zero if unconnected
@@ -27,7 +36,8 @@ from pydrake.multibody.tree import BodyIndex, JacobianWrtVariable, SpatialInerti
 from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.water.body import HydroBody
-from auvms_drake.water.kinematics import resolve_bodies
+from auvms_drake.water.fossen import skew
+from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies
 from auvms_drake.water.shapes import WATER_DENSITY
 
 
@@ -74,13 +84,61 @@ class DisplacedWater:
         return self.total * (J_cm.T @ field)
 
 
-class Buoyancy(LeafSystem):
-    """Buoyant (and Froude-Krylov) force of every HydroBody; ports in the module docstring."""
+class JacobianBuoyancy:
+    """tau_B (+ Froude-Krylov) from a shared BodyKinematics' Jacobian (module docstring);
+    `applies(plant, kinematics, bodies)` says whether it can (a floating base whose translation
+    map covers every axis, and every body with volume among the kinematics' bodies)."""
 
-    def __init__(self, plant, bodies: list[HydroBody], rho: float = WATER_DENSITY):
+    def __init__(self, plant, kinematics: BodyKinematics, bodies: list[HydroBody], rho: float = WATER_DENSITY):
+        if not self.applies(plant, kinematics, bodies):
+            raise ValueError("JacobianBuoyancy needs a floating-base kinematics covering every body with volume")
+        rho = float(rho)
+        self.kinematics = kinematics
+        n = len(kinematics.bodies)
+        P = np.zeros((6 * n, 6 * n))
+        for b, body in resolve_bodies(plant, bodies):
+            if b.volume > 0:
+                i, m = kinematics.slot[int(body.index())], rho * b.volume
+                P[6 * i:6 * i + 3, 6 * i + 3:6 * i + 6] = m * skew(b.p_BoBc_B)
+                P[6 * i + 3:6 * i + 6, 6 * i + 3:6 * i + 6] = m * np.eye(3)
+        self.P = P
+        self.G = kinematics.translation_map
+        self.gravity = np.array(plant.gravity_field().gravity_vector())
+        self._G_up = self.G @ -self.gravity  # still or uniformly moving water
+
+    @staticmethod
+    def applies(plant, kinematics, bodies) -> bool:
+        if kinematics is None or not kinematics._all_axes:
+            return False
+        return all(int(body.index()) in kinematics.slot for b, body in resolve_bodies(plant, bodies) if b.volume > 0)
+
+    def wrenches(self, J, a_c=None):
+        """Stacked body-frame buoyant wrenches W (6N) at Bo for the Jacobian J (tau_B = J' W)."""
+        field = self._G_up if a_c is None or not a_c.any() else self.G @ (a_c - self.gravity)
+        return self.P @ (J @ field)
+
+    def generalized_force(self, x, a_c=None):
+        """tau_B at the state x ([q; v]; the Jacobian is shared, keyed on x)."""
+        J = self.kinematics.jacobians_at(x)
+        return J.T @ self.wrenches(J, a_c)
+
+
+class Buoyancy(LeafSystem):
+    """Buoyant (and Froude-Krylov) force of every HydroBody; ports in the module docstring.
+
+    kinematics: a BodyKinematics shared with the other water systems; when it has a floating
+    base and covers every body with volume the force is taken from its Jacobian
+    (JacobianBuoyancy), otherwise from the point masses on a private context (DisplacedWater).
+    """
+
+    def __init__(self, plant, bodies: list[HydroBody], rho: float = WATER_DENSITY,
+                 kinematics: BodyKinematics | None = None):
         super().__init__()
         self._water = DisplacedWater(plant, bodies, rho)
         self.displaced_mass = self._water.displaced_mass
+        self._by_jacobian = None
+        if self._water.total > 0 and JacobianBuoyancy.applies(plant, kinematics, bodies):
+            self._by_jacobian = JacobianBuoyancy(plant, kinematics, bodies, rho)
         self._nq = plant.num_positions()
         nv = plant.num_velocities()
         self._state = self.DeclareVectorInputPort("state", self._nq + nv)
@@ -91,4 +149,7 @@ class Buoyancy(LeafSystem):
 
     def _calc(self, context, output):
         a_c = self._acceleration.Eval(context) if self._acceleration.HasValue(context) else None
+        if self._by_jacobian is not None:
+            output.SetFromVector(self._by_jacobian.generalized_force(self._state.Eval(context), a_c))
+            return
         output.SetFromVector(self._water.generalized_force(self._state.Eval(context)[: self._nq], a_c))

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from auvms_drake.water.added_mass import AddedMass
 from auvms_drake.water.body import HydroBody
-from auvms_drake.water.buoyancy import DisplacedWater
+from auvms_drake.water.buoyancy import DisplacedWater, JacobianBuoyancy
 from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies, water_body_order
 from auvms_drake.water.shapes import WATER_DENSITY
 from auvms_drake.water.stacked import StackedDrag
@@ -40,6 +40,11 @@ class WaterFused(AddedMass):
         params = [b for b, _ in resolved]
         self._drag = StackedDrag(params)
         self._displaced = DisplacedWater(plant, bodies, rho)
+        # buoyancy from the shared Jacobian where it can (buoyancy.JacobianBuoyancy): its
+        # wrenches join the drag's before the one J' product
+        self._buoyant = None
+        if self._displaced.total > 0 and JacobianBuoyancy.applies(plant, self._kin, bodies):
+            self._buoyant = JacobianBuoyancy(plant, self._kin, bodies, rho)
 
     def _calc(self, context, output):
         kin, law = self._kin, self._law
@@ -48,9 +53,13 @@ class WaterFused(AddedMass):
         vc = self._current.Eval(context) if self._current.HasValue(context) else None
         ac = self._current_rate.Eval(context) if self._current_rate.HasValue(context) else None
         J, nu_r = kin.update(x, vc)
-        water = self._displaced.generalized_force(x[:nq], ac)
-        if not self._drag.empty:
-            water = water + J.T @ self._drag.wrench(nu_r)
+        if self._buoyant is not None:
+            W = self._buoyant.wrenches(J, ac)
+            water = J.T @ (W + self._drag.wrench(nu_r) if not self._drag.empty else W)
+        else:
+            water = self._displaced.generalized_force(x[:nq], ac)
+            if not self._drag.empty:
+                water = water + J.T @ self._drag.wrench(nu_r)
         if law is None:
             output.SetFromVector(water)
             return

@@ -81,7 +81,8 @@ class BodyKinematics:
         # Bodies whose bias acceleration is identically zero (a free body on a floating
         # joint, whose generalized velocities are its twist in W): skipped in bias_accelerations.
         self._bias_zero = _zero_bias_bodies(plant, self.bodies, self.frames)
-        self._key = None
+        self._key = None  # (x, current) of nu_r
+        self._x_key = None  # x of J (J depends on q only; v is in the key because x is)
         self.nu_r = None
 
     def _mapped(self, vector_W):
@@ -108,16 +109,29 @@ class BodyKinematics:
         return self.subtract_in_bodies(np.zeros(self.J.shape[0]), -vector_W, self.rotations())
 
     def set_state(self, x):
-        self._key = None
+        self._key = self._x_key = None
         self.plant.SetPositionsAndVelocities(self.context, x)
+
+    def jacobians_at(self, x):
+        """Set [q; v] = x and evaluate J, unless the last call had the same x. Returns J.
+        (Buoyancy needs J alone; Drag and AddedMass also the relative twists, `update`.)"""
+        x_key = x.tobytes()
+        if x_key != self._x_key:
+            self.plant.SetPositionsAndVelocities(self.context, x)
+            self.jacobians()
+            self._x_key = x_key
+        return self.J
 
     def update(self, x, vector_W):
         """Set [q; v] = x and evaluate J and nu_r = relative_twists(v, vector_W), unless the
         last call had the same x and vector_W (None: still water). Returns (J, nu_r)."""
-        key = x.tobytes() if vector_W is None else x.tobytes() + vector_W.tobytes()
+        x_key = x.tobytes()
+        key = x_key if vector_W is None else x_key + vector_W.tobytes()
         if key != self._key:
-            self.plant.SetPositionsAndVelocities(self.context, x)
-            self.jacobians()
+            if x_key != self._x_key:
+                self.plant.SetPositionsAndVelocities(self.context, x)
+                self.jacobians()
+                self._x_key = x_key
             self.nu_r = self.relative_twists(x[self.nq:], vector_W)
             self._key = key
         return self.J, self.nu_r
@@ -129,7 +143,9 @@ class BodyKinematics:
 
     def bias_accelerations(self, count=None):
         """Stacked A_bias = Jdot v of the first `count` bodies (all by default): derivative
-        in W, expressed in B_i, [w; v]. A new array."""
+        in W, expressed in B_i, [w; v]. A new array. (One CalcSpatialAccelerationsFromVdot
+        for all bodies, turned into body frames by rotations_BW, measured slower in Python:
+        the list it returns costs more to read than the per-body calls it saves.)"""
         calc, ctx, W = self.plant.CalcBiasSpatialAcceleration, self.context, self.world
         frames = self.frames if count is None else self.frames[:count]
         zero = self._bias_zero
