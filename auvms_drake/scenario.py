@@ -375,6 +375,12 @@ class MonteCarloConfig:
     current_direction_deg: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 360.0))
     disturbance_scale: Distribution = dc.field(default_factory=lambda: Uniform(0.5, 1.5))
     randomize_seed: bool = True
+    # 3-D scenarios (the planar model has no restoring forces): the nominal buoyancy takes the
+    # mass's drawn factor, so that a vehicle trimmed neutral is neutral to its controller as
+    # well. OPEN (docs/results.md section 8): a trimmed vehicle's net buoyancy is what its
+    # trim measures; drawn apart, U(0.7, 1.3) factors gave the model a net buoyancy of up to
+    # half the weight, which the model-based laws fight until the thrusters saturate.
+    tie_restoring_to_mass: bool = True
 
 
 @dc.dataclass

@@ -110,3 +110,17 @@ def test_bad_controller_settings_are_one_line_errors(tmp_path, setting, message)
     assert r.returncode == 2
     assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_montecarlo_ties_the_nominal_buoyancy_to_the_mass_unless_told_not_to():
+    from auvms_drake.studies.montecarlo import draw
+
+    scenario = load_scenario("bluerov2_heavy_alpha")
+    tied = [draw(scenario, i)["uncertainty_factors"] for i in range(5)]
+    untied_scenario = apply_overrides(scenario, ["montecarlo.tie_restoring_to_mass=false"])
+    untied = [draw(untied_scenario, i)["uncertainty_factors"] for i in range(5)]
+    for a, b in zip(tied, untied):
+        assert a["restoring"] == a["mass"] == b["mass"]
+        assert b["restoring"] != b["mass"]
+        # Every other factor is the same draw either way (the stream does not move).
+        assert {k: v for k, v in a.items() if k != "restoring"} == {k: v for k, v in b.items() if k != "restoring"}

@@ -82,6 +82,8 @@ def draw(scenario: Scenario, index: int) -> dict:
     mc = scenario.montecarlo
     rng = np.random.default_rng([scenario.seed, STREAM, index])
     factors = {name: _sample(mc.uncertainty_factor, rng) for name in uncertain_names(scenario)}
+    if "restoring" in factors and mc.tie_restoring_to_mass:  # drawn all the same: the stream stays put
+        factors["restoring"] = factors["mass"]
     speed = _sample(mc.current_speed, rng)
     direction = _sample(mc.current_direction_deg, rng)
     scale = _sample(mc.disturbance_scale, rng)
