@@ -3,16 +3,29 @@
 Every effect: water (buoyancy, drag, exact added mass of the vehicle and five links) with the
 trim float, 8 thrusters (allocation of a constant body wrench, limits, lag, C++ Propeller),
 a seeded 3-D Gauss-Markov current, a world-frame disturbance wrench, constant joint torques,
-sensors (lag, seeded noise, quaternion noise), two loggers at 10 Hz. No Meshcat.
+sensors (lag, seeded noise, quaternion noise), the loggers. No Meshcat.
 
-Variants: the water as three systems (buoyancy, drag, added mass; the design),
-add_water(fused=True) (one system, same forces), the fused water with RK3 at 20 ms and the
-sensors at 50 Hz, and no water at all (not a physical run:
-everything falls freely; it measures the cost of everything but the water). Prints and saves JSON (default scripts/results/bench_bluerov2.json, written whole or not at
-all): wall time of Simulator.AdvanceTo (best of --repeat), real-time factor, integrator
-steps and derivative evaluations, a fixed pure-Python reference loop timed before each
-repeat (the shared machine's speed drifts), and, from a separate shorter run under cProfile,
-the share of time spent in each Python system (profiled, so only indicative).
+Variants, each built from the shipped scenario file (auvms_drake/scenarios/
+bluerov2_heavy_alpha.yaml, loaded as `auvms run --scenario bluerov2_heavy_alpha` loads it)
+with a few fields changed:
+
+- `defaults`: the scenario exactly as shipped (its command, integrator, sensor rate,
+  eight loggers at its log_period): what `auvms run` simulates;
+- `defaults_fused`: the same with water.implementation fused (one system, same forces);
+- `rk3_20ms_50Hz` / `rk3_20ms_50Hz_fused`: RK3 at 20 ms with the sensors and the logs at
+  50 Hz (a 100 Hz sample or log event would cut every step to 10 ms); accuracy against a
+  1 ms reference: scripts/bluerov2_step_accuracy.py, docs/vehicles.md;
+- `rk3_10ms_100Hz`: RK3 at 10 ms, sensors at 100 Hz, logs at 10 Hz, the wrench
+  [20, 5, -10, 0, 0.5, 0.2] that works every thruster: the setting of the earlier
+  measurements (docs/hydrodynamics.md 7), for comparison;
+- `no_water`: not a physical run (everything falls freely): the cost of everything but
+  the water.
+
+Prints and saves JSON (default scripts/results/bench_bluerov2.json, written whole or not at
+all): wall time of Simulator.AdvanceTo (best of --repeat, and every run), real-time factor,
+integrator steps and derivative evaluations, a fixed pure-Python reference loop timed before
+each repeat (the shared machine's speed drifts), and, from a separate shorter run under
+cProfile, the share of time spent in each Python system (profiled, so only indicative).
 
     python scripts/bench_bluerov2.py [--repeat 3] [--duration 60] [--out FILE]
 """
@@ -30,37 +43,68 @@ import time
 from pydrake.systems.analysis import SimulatorConfig
 
 from auvms_drake.bench_io import machine_info, reference_workload_s
-from auvms_drake.vehicle.open_loop import OpenLoopOptions, build_bluerov2_open_loop
-from auvms_drake.vehicle.sensors import StateSensorConfig
+from auvms_drake.scenario_io import load_scenario
+from auvms_drake.vehicle.simulation import build_vehicle_simulation
 
+SCENARIO = "bluerov2_heavy_alpha"
 WRENCH_B = [20.0, 5.0, -10.0, 0.0, 0.5, 0.2]  # saturates nothing; every thruster works
 
 
-def _coarse():
-    # RK3 at 20 ms with the sensors at 50 Hz (the 100 Hz sensor events would cut every step
-    # to 10 ms): about 3e-5 m from a tight reference after 10 s (docs/vehicles.md).
-    return dict(simulator=SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.02, use_error_control=False),
-                sensors=StateSensorConfig(sample_period=0.02))
+def _rk3(step):
+    return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=step, use_error_control=False)
+
+
+def _fused(s):
+    s.water.implementation = "fused"
+
+
+def _step_20ms(s):
+    s.simulator, s.sensors.sample_period, s.log_period = _rk3(0.02), 0.02, 0.02
+
+
+def _earlier_setting(s):
+    s.simulator, s.sensors.sample_period, s.log_period = _rk3(0.01), 0.01, 0.1
+    s.open_loop.wrench_B = list(WRENCH_B)
+
+
+def _no_water(s):
+    s.water.enabled = False
 
 
 VARIANTS = {
-    "separate": dict(fused_water=False),  # the design: buoyancy, drag, added mass as three systems
-    "fused": dict(fused_water=True),      # add_water(fused=True): one system, same forces
-    "fused_20ms_50Hz": dict(fused_water=True, **_coarse()),
-    # Not a physical run (everything falls freely): the cost of everything but the water.
-    "no_water": dict(water=False),
+    "defaults": [],
+    "defaults_fused": [_fused],
+    "rk3_20ms_50Hz": [_step_20ms],
+    "rk3_20ms_50Hz_fused": [_step_20ms, _fused],
+    "rk3_10ms_100Hz": [_earlier_setting],
+    "no_water": [_no_water],
 }
 
 
+def scenario(variant):
+    s = load_scenario(SCENARIO)
+    for change in VARIANTS[variant]:
+        change(s)
+    return s
+
+
+def _settings(s):
+    c = s.simulator
+    return {"integration_scheme": c.integration_scheme, "max_step_size": c.max_step_size,
+            "use_error_control": c.use_error_control, "sensor_sample_period": s.sensors.sample_period,
+            "log_period": s.log_period, "water": s.water.implementation if s.water.enabled else "off",
+            "wrench_B": list(s.open_loop.wrench_B)}
+
+
 def measure(duration, variant):
-    sim = build_bluerov2_open_loop(OpenLoopOptions(wrench_B=WRENCH_B, **VARIANTS[variant]))
+    sim = build_vehicle_simulation(scenario(variant))
     sim.simulator.Initialize()
     reference = reference_workload_s()
     start = time.perf_counter()
     sim.simulator.AdvanceTo(duration)
     wall = time.perf_counter() - start
     integrator = sim.simulator.get_integrator()
-    q = sim.plant.GetPositions(sim.plant_context())
+    q = sim.plant.GetPositions(sim.plant.GetMyContextFromRoot(sim.simulator.get_context()))
     return {
         "wall_time_s": wall,
         "real_time_factor": duration / wall,
@@ -73,7 +117,7 @@ def measure(duration, variant):
 
 def profile_shares(duration, variant):
     """Cumulative time per Python system's output function, as a share of AdvanceTo."""
-    sim = build_bluerov2_open_loop(OpenLoopOptions(wrench_B=WRENCH_B, **VARIANTS[variant]))
+    sim = build_vehicle_simulation(scenario(variant))
     sim.simulator.Initialize()
     profiler = cProfile.Profile()
     profiler.enable()
@@ -119,17 +163,17 @@ def main():
     for name, rs in runs.items():
         best = min(rs, key=lambda r: r["wall_time_s"])
         variants[name] = {
-            "options": {k: (repr(v) if not isinstance(v, bool) else v) for k, v in VARIANTS[name].items()},
+            "settings": _settings(scenario(name)),
             "best_wall_time_s": round(best["wall_time_s"], 3),
             "best_real_time_factor": round(best["real_time_factor"], 2),
+            "real_time_factors": [round(r["real_time_factor"], 2) for r in rs],
             "runs": rs,
             "profile": profile_shares(args.profile_duration, name),
         }
     result = {
         "benchmark": "bluerov2_heavy_alpha open loop, every effect",
         "duration_s": args.duration,
-        "wrench_B": WRENCH_B,
-        "integrator": "runge_kutta3, fixed step 10 ms, sensors at 100 Hz (OpenLoopOptions default) unless a variant says otherwise",
+        "scenario": f"{SCENARIO} (auvms_drake/scenarios/{SCENARIO}.yaml); each variant's settings listed",
         "target_real_time_factor": 20.0,
         "variants": variants,
         "machine": machine_info(),
