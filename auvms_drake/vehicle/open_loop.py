@@ -40,7 +40,7 @@ from auvms_drake.vehicle.simulation import build_vehicle_simulation
 
 
 def _default_simulator():
-    return VehicleScenario().simulator  # fixed-step RK3 at 20 ms, as the scenario
+    return VehicleScenario().simulator  # fixed-step RK3 at 10 ms, as the scenario
 
 
 @dc.dataclass
@@ -54,7 +54,7 @@ class OpenLoopOptions:
     current: object = dc.field(default_factory=GaussMarkovCurrent3D)
     disturbance_frame: str = "world"  # "world" | "body" | "none"
     disturbance_wrench: typing.List[float] = dc.field(default_factory=lambda: [2.0, 1.0, 0.0, 0.0, 0.0, 0.05])
-    sensors: StateSensorConfig = dc.field(default_factory=lambda: VehicleScenario().sensors)  # 50 Hz, as the scenario
+    sensors: StateSensorConfig = dc.field(default_factory=StateSensorConfig)
     water: bool = True
     fused_water: bool = False  # add_water(fused=True): the three water laws in one system (faster)
     trim: bool = True  # the massless float of docs/vehicles/bluerov2_heavy_reach_alpha.md [8.5]

@@ -306,7 +306,7 @@ class VehicleControllerConfig:
     trajectory: the tool's desired path, offsets from its initial point (control/trajectory3d.py).
     """
 
-    period: float = 0.02  # 50 Hz, the sensors' rate (_default_simulator)
+    period: float = 0.01
     task: str = "position"
     Kc: typing.List[float] = _per_axis(5.0)
     Lambda: typing.List[float] = _per_axis(3.0)
@@ -322,21 +322,10 @@ class VehicleControllerConfig:
 
 
 def _default_simulator():
-    # OPEN: fixed-step RK3 at 20 ms with the sensors, the controller and the logs at 50 Hz
-    # (the planar model's are 10 ms / 100 Hz). Every sample or log is a discrete event that
-    # ends a step, so a 20 ms step needs 50 Hz sampling too. Why 50 Hz is enough here: the
-    # fastest plant motion is the arm's swing at 10.4 rad/s and the thrusters' lag corner is
-    # 10 rad/s (docs/vehicles.md, "Integration step"), 30x below the 314 rad/s sample rate; a
-    # BlueROV2's navigation (DVL + IMU filter) and the Reach Alpha's joint feedback report at
-    # 50-100 Hz. Measured against RK3 at 1 ms over the 60 s open-loop run
-    # (scripts/bluerov2_step_accuracy.py): vehicle 7.5e-6 m, 8e-6 rad; tool tip 1.7e-5 m;
-    # joints 2.1e-4 rad (the free wrist roll 1.0e-3 rad after 8 rad of travel). Twice the
-    # speed of 10 ms / 100 Hz (scripts/bench_bluerov2.py).
-    return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.02, accuracy=1e-4, use_error_control=False)
-
-
-def _default_sensors():
-    return StateSensorConfig(sample_period=0.02)  # 50 Hz: see _default_simulator
+    # Fixed-step RK3 at 10 ms, as the planar scenario and vehicle/open_loop.py: every lag
+    # is >= 10 ms and the sensors sample at 100 Hz anyway (docs/vehicles.md: accuracy of
+    # the step, 4.5e-6 m after 10 s against an error-controlled reference).
+    return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4, use_error_control=False)
 
 
 @dc.dataclass
@@ -347,13 +336,13 @@ class VehicleScenario:
     name: str = "bluerov2_heavy_alpha"
     seed: int = 0
     duration: float = 60.0
-    log_period: float = 0.02  # 50 Hz, the sensors' rate (_default_simulator)
+    log_period: float = 0.01
     model: ModelConfig = dc.field(default_factory=ModelConfig)
     water: WaterConfig = dc.field(default_factory=WaterConfig)
     thrusters: ThrustersConfig = dc.field(default_factory=ThrustersConfig)
     current: typing.Union[GaussMarkovCurrent3D, ConstantCurrent3D] = dc.field(default_factory=GaussMarkovCurrent3D)
     disturbance: WrenchDisturbance = dc.field(default_factory=WrenchDisturbance)
-    sensors: StateSensorConfig = dc.field(default_factory=_default_sensors)
+    sensors: StateSensorConfig = dc.field(default_factory=StateSensorConfig)
     open_loop: OpenLoopCommand3D = dc.field(default_factory=OpenLoopCommand3D)
     initial: InitialState3D = dc.field(default_factory=InitialState3D)
     controller: VehicleControllerConfig = dc.field(default_factory=VehicleControllerConfig)
