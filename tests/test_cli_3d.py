@@ -61,7 +61,7 @@ def test_run_writes_every_output_sized_and_named_by_the_plant(shipped_run):
     nq, nv, na = plant.num_positions(), plant.num_velocities(), plant.num_actuators()
     assert (nq, nv, na) == (11, 10, 4)
     data = np.load(out / "timeseries.npz")
-    rows = round(2.0 / 0.01) + 1
+    rows = round(2.0 / load_scenario(SCENARIO).log_period) + 1
     shapes = {"t": (rows,), "q": (rows, nq), "v": (rows, nv), "q_measured": (rows, nq), "v_measured": (rows, nv),
               "p_WBo": (rows, 3), "rpy_WB": (rows, 3), "nu_B": (rows, 6), "p_WT": (rows, 3), "thrust": (rows, 8),
               "thrust_command": (rows, 8), "saturation_scale": (rows,), "joint_torque": (rows, na), "current": (rows, 3)}
@@ -158,7 +158,7 @@ def test_recording_holds_the_models_bodies_posed_from_the_log(shipped_run):
         raise AssertionError(f"no {prop} track for {path_end}")
 
     data = np.load(shipped_run / "timeseries.npz")
-    stride = round(1.0 / (animation["animations"][0]["clip"]["fps"] * 0.01))
+    stride = round(1.0 / (animation["animations"][0]["clip"]["fps"] * load_scenario(SCENARIO).log_period))
     position = track(f"/{rov.MODEL_NAME}/{rov.VEHICLE_BODY}", ".position")
     frames = sorted(position)
     assert len(frames) == len(data["t"][::stride])
@@ -225,6 +225,11 @@ current: !ConstantCurrent3D {{velocity_W: [0, 0, 0]}}
 disturbance: {{frame: none}}
 open_loop: {command}
 initial: {{joint_positions: [], twist_B: [0.8, 0, 0, 0, 0, 0]}}
+# 10 ms steps and samples (the shipped vehicle's are 20 ms): the lag's step response below is
+# checked to 5e-4 N, the RK3 error at 10 ms.
+log_period: 0.01
+sensors: {{sample_period: 0.01}}
+simulator: {{integration_scheme: runge_kutta3, max_step_size: 0.01, use_error_control: false}}
 """
     path = tmp_path / "hull.yaml"
     path.write_text(text)
@@ -321,10 +326,13 @@ def test_the_shipped_scenario_is_the_python_example_bit_for_bit():
     from auvms_drake.vehicle.open_loop import OpenLoopOptions, build_bluerov2_open_loop
     from auvms_drake.vehicle.simulation import build_vehicle_simulation, vehicle_timeseries
 
-    sim = build_vehicle_simulation(apply_overrides(load_scenario(SCENARIO), ["duration=2"]))
+    shipped = load_scenario(SCENARIO)
+    sim = build_vehicle_simulation(apply_overrides(shipped, ["duration=2"]))
     advance(sim, 2.0)
     series = vehicle_timeseries(sim)
-    example = build_bluerov2_open_loop(OpenLoopOptions(log_period=0.01))
+    # the shipped file's step and rates (docs/vehicles.md, "Integration step") given to the example
+    example = build_bluerov2_open_loop(OpenLoopOptions(log_period=shipped.log_period, sensors=shipped.sensors,
+                                                       simulator=shipped.simulator))
     example.simulator.AdvanceTo(2.0)
     x = example.log_state.FindLog(example.simulator.get_context()).data().T
     assert np.array_equal(x, np.hstack([series["q"], series["v"]]))
