@@ -21,7 +21,6 @@ import pathlib
 import time
 
 import numpy as np
-from pydrake.multibody.plant import MultibodyPlant
 
 from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.control.general_task import GeneralTaskModel
@@ -34,7 +33,7 @@ from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.task_model import NominalTaskModel
 from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import add_model, initial_state, plant_layout, scenario_water_bodies
+from auvms_drake.vehicle.simulation import add_model, scenario_plant
 
 OUTPUTS = ("mu", "mu_dot", "task_inertia", "task_bias", "jacobian", "null_space_force")
 
@@ -55,12 +54,7 @@ def planar_blocks():
 
 def rov_block(pose):
     s = load_scenario("bluerov2_heavy_alpha")
-    plant = MultibodyPlant(0.0)
-    add_model(plant, s.model)
-    plant.Finalize()
-    layout = plant_layout(plant, s)
-    q0, _ = initial_state(plant, layout, s)
-    bodies, _ = scenario_water_bodies(plant, s, q0, layout)
+    _, _, q0, bodies = scenario_plant(s)
     nominal = NominalPlant(lambda p: add_model(p, s.model), bodies, factor=0.8, rho=s.water.density)
     posture = Posture(nominal.plant, q0, [4.0] * 7, [4.0] * 7, [2.0] * 7)
     model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, s.model.tool_frame, pose=pose), posture)

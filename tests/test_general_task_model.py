@@ -27,7 +27,7 @@ from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.task_model import NominalTaskModel
 from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import add_model, initial_state, plant_layout, scenario_water_bodies
+from auvms_drake.vehicle.simulation import add_model, scenario_plant
 from auvms_drake.water import add_water
 
 TOOL = "alpha_tcp"
@@ -38,12 +38,7 @@ TOOL = "alpha_tcp"
 def rov():
     """The shipped BlueROV2 Heavy + arm: its scenario, a plant, q0 and its water bodies (trimmed)."""
     s = load_scenario("bluerov2_heavy_alpha")
-    plant = MultibodyPlant(0.0)
-    add_model(plant, s.model)
-    plant.Finalize()
-    layout = plant_layout(plant, s)
-    q0, _ = initial_state(plant, layout, s)
-    bodies, _ = scenario_water_bodies(plant, s, q0, layout)
+    plant, _, q0, bodies = scenario_plant(s)
     return dict(scenario=s, plant=plant, q0=q0, bodies=bodies, add=lambda p: add_model(p, s.model))
 
 

@@ -221,6 +221,21 @@ def scenario_water_bodies(plant, scenario: VehicleScenario, q0, layout: "PlantLa
     return bodies, trim
 
 
+def scenario_plant(scenario: VehicleScenario):
+    """(plant, layout, q0, water bodies) of a scenario, without a diagram: a finalized
+    continuous MultibodyPlant of its model, where it sits in q and v, its initial positions
+    and its water bodies with the trim float (for tests, benchmarks and analysis)."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant = MultibodyPlant(0.0)
+    add_model(plant, scenario.model)
+    plant.Finalize()
+    layout = plant_layout(plant, scenario)
+    q0, _ = initial_state(plant, layout, scenario)
+    bodies, _ = scenario_water_bodies(plant, scenario, q0, layout)
+    return plant, layout, q0, bodies
+
+
 # ---------------------------------------------------------------- initial state
 def initial_state(plant, layout: PlantLayout, scenario: VehicleScenario):
     """(q0, v0) from scenario.initial; ScenarioError if a list does not fit the plant."""
