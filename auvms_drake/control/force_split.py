@@ -36,7 +36,6 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from auvms_drake.control.posture import quaternion_to_rotation
 
 
 class GeneralizedForceSplit(LeafSystem):
@@ -77,6 +76,11 @@ class GeneralizedForceSplit(LeafSystem):
             rest = [i for i in range(nv) if i not in self._vehicle_v]
             self._joint_map = np.eye(nv)[rest]
         na = self._joint_map.shape[0]
+        # A selection (each row a single 1, as an actuation matrix's pseudo-inverse is up to
+        # rounding): u = tau[rows], no product.
+        picks = np.argmax(np.abs(self._joint_map), axis=1)
+        selection = np.allclose(self._joint_map, np.eye(nv)[picks], rtol=0.0, atol=1e-12)
+        self._joint_rows = picks if selection else None
         self._tau_ct = self.DeclareVectorInputPort("tau_ct", m)
         self._J = self.DeclareVectorInputPort("jacobian", m * nv)
         self._null = self.DeclareVectorInputPort("null_space_force", nv)
@@ -108,10 +112,19 @@ class GeneralizedForceSplit(LeafSystem):
             tx, ty, tn = tau[vv[0]], tau[vv[1]], tau[vv[2]]
             wrench = np.array([c * tx + s * ty, -s * tx + c * ty, tn])
         else:
-            R_BW = quaternion_to_rotation(q[self._qs:self._qs + 4]).T
-            t = tau[vv[0]:vv[0] + 6]
-            wrench = np.concatenate((R_BW @ t[3:], R_BW @ t[:3]))
-        return wrench, self._joint_map @ tau
+            # R_BW [f_W; tau_W] in plain floats (3 x 3 NumPy products cost more than the math).
+            w, x, y, z = q[self._qs:self._qs + 4].tolist()
+            n = math.sqrt(w * w + x * x + y * y + z * z)
+            w, x, y, z = w / n, x / n, y / n, z / n
+            R = ((1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)),
+                 (2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)),
+                 (2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)))  # R_WB
+            t0, t1, t2, f0, f1, f2 = tau[vv[0]:vv[0] + 6].tolist()
+            (a, b, c), (d, e, f), (g, h, i) = R
+            wrench = np.array([a * f0 + d * f1 + g * f2, b * f0 + e * f1 + h * f2, c * f0 + f * f1 + i * f2,
+                               a * t0 + d * t1 + g * t2, b * t0 + e * t1 + h * t2, c * t0 + f * t1 + i * t2])
+        joints = tau[self._joint_rows] if self._joint_rows is not None else self._joint_map @ tau
+        return wrench, joints
 
     def _split(self, context, value):
         tau = self.generalized_force(self._J.Eval(context), self._tau_ct.Eval(context), self._null.Eval(context))

@@ -31,9 +31,10 @@ from auvms_drake.control.posture import Posture
 from auvms_drake.control.task_kinematics import EndEffectorTask
 
 
-@dc.dataclass(frozen=True)
+@dc.dataclass(slots=True)
 class GeneralTaskTerms:
-    """One sample's task-space model (arrays; J row-major when flattened)."""
+    """One sample's task-space model (arrays; J row-major when flattened), and the posture
+    error it used (PlantTaskModel's integral update takes it from here)."""
 
     mu: np.ndarray  # (m,)
     mu_dot: np.ndarray  # (m,)
@@ -42,6 +43,7 @@ class GeneralTaskTerms:
     J: np.ndarray  # (m, nv)
     tau_null: np.ndarray  # (nv,)
     Jdot_v: np.ndarray  # (m,)
+    posture_error: list = None  # (k floats) posture.Posture.error_lists at q
 
 
 def _constant_free_columns(nominal: NominalPlant, task: EndEffectorTask, free, trials=4):
@@ -83,13 +85,15 @@ class GeneralTaskModel:
             self._free_map = -np.linalg.pinv(J_f)
 
     def terms(self, q, v, integral) -> GeneralTaskTerms:
-        nominal = self.nominal
+        nominal, posture = self.nominal, self.posture
         v = np.asarray(v, dtype=float)
         nominal.set_state(q, v)
         M, h = nominal.dynamics(q, v, set_state=False)
         mu, mu_dot, J, Jdot_v = self.task.evaluate(nominal.context, v)
-        a0 = self.posture.acceleration(q, v, integral, self._a0)
+        e, de = posture.error_lists(np.asarray(q, dtype=float).tolist(), v.tolist())
+        a0 = self._a0
+        a0[:] = posture.acceleration_lists(e, de, np.asarray(integral, dtype=float).tolist())
         if self._free_map is not None:
-            a0[self.posture.free] = self._free_map @ (J @ a0)  # a0's free part is zero here
+            a0[posture.free] = self._free_map @ (J @ a0)  # a0's free part is zero here
         Lambda, eta, tau_null = self._os.compute(M, h, J, Jdot_v, a0)
-        return GeneralTaskTerms(mu, mu_dot, Lambda, eta, J, tau_null, Jdot_v)
+        return GeneralTaskTerms(mu, mu_dot, Lambda, eta, J, tau_null, Jdot_v, e)

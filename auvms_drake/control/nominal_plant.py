@@ -28,7 +28,8 @@ with M_RB, C v (`CalcBiasTerm`) and tau_g (`CalcGravityGeneralizedForces`) from 
 plant's context (its body inertias replaced by the scaled ones), J_i, A_bias,i = Jdot_i v from
 water.kinematics.BodyKinematics, the added-mass quadratic g_i (Coriolis and Munk terms and the
 body-rate correction) from water.stacked.StackedAddedMass, drag tau_D from
-water.stacked.StackedDrag, buoyancy tau_B from water.buoyancy.DisplacedWater and friction from
+water.stacked.StackedDrag, buoyancy tau_B from water.buoyancy (JacobianBuoyancy on the shared
+water Jacobian where it applies, as in the simulated water; else DisplacedWater) and friction from
 planar.joint_friction.friction_torque: the same laws as the simulated water, none re-derived.
 With every factor 1, M^-1 (tau - h^) is the simulated plant's acceleration in still water
 (tests/test_general_task_model.py, 1e-9).
@@ -46,7 +47,7 @@ from pydrake.multibody.tree import BodyIndex, RotationalInertia, SpatialInertia
 
 from auvms_drake.planar.joint_friction import friction_torque
 from auvms_drake.water.body import HydroBody
-from auvms_drake.water.buoyancy import DisplacedWater
+from auvms_drake.water.buoyancy import DisplacedWater, JacobianBuoyancy
 from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies, water_body_order
 from auvms_drake.water.shapes import WATER_DENSITY
 from auvms_drake.water.stacked import StackedAddedMass, StackedDrag
@@ -150,9 +151,17 @@ class NominalPlant:
         self._added = StackedAddedMass(added) if added else None
         self._added_rows = 6 * len(added)
         self._added_count = len(added)
+        self._M_A = self._added.M if added else None
+        self._wet_rows = 6 * len(wet)
         drag = StackedDrag([b for b, _ in wet]) if wet else None
         self._drag = drag if drag is not None and not drag.empty else None
         self._buoyancy = DisplacedWater(plant, bodies, rho) if any(b.volume > 0 for b in bodies) else None
+        # On a floating base whose water kinematics covers every buoyant body, the buoyant
+        # wrenches from that kinematics' Jacobian instead (as the simulated water does): one
+        # more term of the stacked wrench, no second context.
+        self._buoyancy_W = None
+        if self._buoyancy is not None and JacobianBuoyancy.applies(plant, self.kinematics, bodies):
+            self._buoyancy_W, self._buoyancy = JacobianBuoyancy(plant, self.kinematics, bodies, rho), None
 
         # Rigid-body error: every body's inertia in the context's parameters.
         for i in range(1, plant.num_bodies()):
@@ -199,14 +208,26 @@ class NominalPlant:
         M = plant.CalcMassMatrix(ctx)
         h = plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx)
         kin = self.kinematics
-        if self._added is not None:
-            rows = self._added_rows
-            J, nu = kin.J[:rows], kin.nu_r[:rows]
-            JtM = J.T @ self._added.M
-            M += JtM @ J
-            h += JtM @ kin.bias_accelerations(self._added_count) + J.T @ self._added.quadratic(nu)
-        if self._drag is not None:
-            h -= kin.J.T @ self._drag.wrench(kin.nu_r)
+        if kin is not None:
+            # Every water law as one stacked body wrench w (6N, at the Bo's, in B_i), then
+            # h += J' w: one product with the stacked Jacobian for added mass and drag.
+            w = None
+            if self._added is not None:
+                rows = self._added_rows
+                J = kin.J[:rows]
+                M += J.T @ self._M_A @ J
+                w_a = self._M_A @ kin.bias_accelerations(self._added_count) + self._added.quadratic(kin.nu_r[:rows])
+                if rows == self._wet_rows:
+                    w = w_a
+                else:
+                    w = np.zeros(self._wet_rows)
+                    w[:rows] = w_a
+            if self._drag is not None:
+                w = -self._drag.wrench(kin.nu_r) if w is None else w - self._drag.wrench(kin.nu_r)
+            if self._buoyancy_W is not None:
+                w = w - self._buoyancy_W.wrenches(kin.J)  # (w is set: the kinematics has wet bodies)
+            if w is not None:
+                h += kin.J.T @ w
         if self._buoyancy is not None:
             h -= self._buoyancy.generalized_force(self._x[:self.nq])
         if self.friction is not None:

@@ -19,8 +19,8 @@ When a_0 is chosen with J a_0 = 0 (the planar controller's choice, control/task_
 the bracket reduces to M a_0 + h - J' (Lambda J M^-1 h) and the motion is exactly a_0.
 
 Everything is one factorisation of M per sample (an LU solve of M X = [J' h], both at
-once); arrays are preallocated by `OperationalSpace` for a
-fixed (m, n) so that a call allocates little (this runs at every 10 ms sample).
+once); arrays are preallocated by `OperationalSpace` for a fixed (m, n) and the LAPACK
+kernels called directly, so that a call costs little (this runs at every 10 ms sample).
 """
 
 from __future__ import annotations
@@ -65,32 +65,57 @@ def posture_force(M, h, J, Lambda, x_h, a0):
     return M @ a0 + h - J.T @ (Lambda @ (J @ (a0 + x_h)))
 
 
+def _kernels():
+    """(solve, inv): NumPy's own LAPACK gesv kernels (what np.linalg.solve and np.linalg.inv
+    call, so the same numbers) without np.linalg's Python-level checks, which cost more than
+    the factorisation on a 10 x 10 (water/stacked.py does the same for its solve). A
+    singular matrix gives NaN instead of LinAlgError: OperationalSpace.compute checks.
+    Falls back to np.linalg where numpy keeps the kernels elsewhere."""
+    try:
+        from numpy.linalg import _umath_linalg as ul
+
+        A, B = np.array([[2.0, 1.0], [1.0, 3.0]]), np.array([[1.0, 0.5], [2.0, 0.0]])
+        solve = lambda A, B: ul.solve(A, B, signature="dd->d")  # noqa: E731
+        inv = lambda A: ul.inv(A, signature="d->d")  # noqa: E731
+        if np.array_equal(solve(A, B), np.linalg.solve(A, B)) and np.array_equal(inv(A), np.linalg.inv(A)):
+            return solve, inv
+    except (ImportError, AttributeError, TypeError):
+        pass
+    return np.linalg.solve, np.linalg.inv
+
+
+_solve, _inv = _kernels()
+
+
 class OperationalSpace:
     """The module's terms for a fixed (m, n), with the work arrays kept between calls.
 
-    `compute(M, h, J, Jdot_v, a0)` returns (Lambda, eta, tau_null) as arrays owned by this
-    object (overwritten at the next call: copy what you keep).
+    `compute(M, h, J, Jdot_v, a0)` returns (Lambda, eta, tau_null), new arrays. Per call:
+    one LU solve M [X | x_h] = [J' | h], one product J [X | x_h | a_0] = [Lambda^-1 | J x_h |
+    J a_0] and one inverse (m x m); a singular M or J M^-1 J' (a task singularity of the
+    model) raises ValueError.
     """
 
     def __init__(self, m: int, n: int):
         if not 1 <= m <= n:
             raise ValueError(f"a task needs 1 <= m <= n coordinates, got m = {m}, n = {n}")
         self.m, self.n = m, n
-        self._rhs = np.zeros((n, m + 1), order="F")  # [J' h], Fortran order for LAPACK
-        self._eye = np.eye(m, order="F")
+        self._rhs = np.zeros((n, m + 1))  # [J' h]
+        self._Y = np.zeros((n, m + 2))  # [M^-1 J', M^-1 h, a_0]
 
     def compute(self, M, h, J, Jdot_v, a0):
         m = self.m
-        rhs = self._rhs
+        rhs, Y = self._rhs, self._Y
         rhs[:, :m] = J.T
         rhs[:, m] = h
-        X = cholesky_solve(M, rhs)
-        MinvJt, x_h = X[:, :m], X[:, m]
-        # Lambda^-1 = J M^-1 J' is symmetric positive definite too: Cholesky again (np.linalg.inv
-        # costs ~20 us of Python-level checks on a 3 x 3).
-        Lambda = cholesky_solve(J @ MinvJt, self._eye)
+        Y[:, :m + 1] = _solve(M, rhs)
+        Y[:, m + 1] = a0
+        G = J @ Y  # [J M^-1 J', J x_h, J a_0]
+        Lambda = _inv(G[:, :m])
         Lambda = 0.5 * (Lambda + Lambda.T)
-        Jx_h = J @ x_h
+        if not np.isfinite(Lambda).all():
+            raise ValueError("operational space: M or J M^-1 J' is singular (a task singularity of the model)")
+        Jx_h = G[:, m]
         eta = Lambda @ (Jx_h - Jdot_v)
-        tau_null = M @ a0 + h - J.T @ (Lambda @ (J @ a0 + Jx_h))
+        tau_null = M @ a0 + h - J.T @ (Lambda @ (G[:, m + 1] + Jx_h))
         return Lambda, eta, tau_null

@@ -45,9 +45,9 @@ class PlantTaskModel(LeafSystem):
         for name, size, get in (
             ("mu", m, lambda t: t.mu),
             ("mu_dot", m, lambda t: t.mu_dot),
-            ("task_inertia", m * m, lambda t: t.Lambda.reshape(-1)),
+            ("task_inertia", m * m, lambda t: t.Lambda.ravel()),
             ("task_bias", m, lambda t: t.eta),
-            ("jacobian", m * nv, lambda t: t.J.reshape(-1)),
+            ("jacobian", m * nv, lambda t: t.J.ravel()),
             ("null_space_force", nv, lambda t: t.tau_null),
         ):
             self.DeclareVectorOutputPort(name, size, self._make_output(get), prerequisites_of_calc=deps)
@@ -57,10 +57,11 @@ class PlantTaskModel(LeafSystem):
         value.set_value(self.model.terms(self._q.Eval(context), self._v.Eval(context), integral))
 
     def _update(self, context, discrete_state):
-        integral = context.get_discrete_state(self._posture_integral).get_value()
-        discrete_state.set_value(
-            self._posture_integral, self.model.posture.integral_step(integral, self._q.Eval(context), self._h)
-        )
+        # The posture error at this sample's q is in the task terms (computed for the
+        # outputs at this same sample; evaluated here otherwise).
+        integral = context.get_discrete_state(self._posture_integral).get_value().tolist()
+        e = self._cache.Eval(context).posture_error
+        discrete_state.set_value(self._posture_integral, self.model.posture.integral_step_from_errors(integral, e, self._h))
 
     def _make_output(self, get):
         def calc(context, output):

@@ -147,20 +147,30 @@ class Posture:
         self._joint_q = np.array([qs for qs, _, _ in self.joints], dtype=int)
         self._joint_v = np.array([vs for _, vs, _ in self.joints], dtype=int)
         self._joint_nominal = np.array([qn for _, _, qn in self.joints])
+        # The same as plain lists for the per-sample float path.
+        self._joint_list = [(qs, vs, qn, slot[vs]) for qs, vs, qn in self.joints]
+        self._held_list = self.held.tolist()
+        self._gains = (self.kp.tolist(), self.kd.tolist(), self.ki.tolist())
 
-    def errors_and_rates(self, q, v):
-        """(e, e') (k each) at q, v; see the module docstring."""
-        k = self.size
-        e, de = np.empty(k), np.empty(k)
+    def error_lists(self, q, v):
+        """(e, e') (k floats each) at q, v (float sequences): plain float math, as
+        _level_attitude_error (the per-sample path: NumPy's per-call overhead dominates
+        on vectors this short)."""
+        e, de = [0.0] * self.size, [0.0] * self.size
         for (qs, vs, _, c, s), i in zip(self.attitudes, self._att_slots):
-            e[i:i + 3] = _level_attitude_error(q[qs:qs + 4].tolist(), c, s)
+            e[i:i + 3] = _level_attitude_error(q[qs:qs + 4], c, s)
             wx, wy, wz = v[vs], v[vs + 1], v[vs + 2]
             de[i:i + 3] = (c * wx + s * wy, -s * wx + c * wy, wz)  # R_WD' w_WB
-        if self.joints:
-            d = np.asarray(q)[self._joint_q] - self._joint_nominal
-            e[self._joint_slots] = (d + math.pi) % (2 * math.pi) - math.pi
-            de[self._joint_slots] = np.asarray(v)[self._joint_v]
+        pi, two_pi = math.pi, 2 * math.pi
+        for qs, vs, qn, i in self._joint_list:
+            e[i] = (q[qs] - qn + pi) % two_pi - pi
+            de[i] = v[vs]
         return e, de
+
+    def errors_and_rates(self, q, v):
+        """(e, e') (k each, arrays) at q, v; see the module docstring."""
+        e, de = self.error_lists(np.asarray(q, dtype=float).tolist(), np.asarray(v, dtype=float).tolist())
+        return np.array(e), np.array(de)
 
     def errors(self, q):
         """e (k): the posture error at q."""
@@ -168,16 +178,29 @@ class Posture:
 
     def integral_step(self, integral, q, h):
         """The posture integral after one control period h (list of k floats)."""
-        return clipped_integral_step(list(integral), h, self.errors(q).tolist(), self.integral_limit)
+        return self.integral_step_from_errors(integral, self.errors(q).tolist(), h)
+
+    def integral_step_from_errors(self, integral, e, h):
+        """integral_step for the errors e (k floats) at q, computed already."""
+        return clipped_integral_step(list(integral), h, e, self.integral_limit)
+
+    def acceleration_lists(self, e, de, integral):
+        """a_0 (nv floats) from the errors and rates (error_lists) and the integral (k floats):
+        the PID on the held coordinates, zero on the free ones."""
+        kp, kd, ki = self._gains
+        a = [0.0] * self.nv
+        for j, (p, d, i) in enumerate(zip(kp, kd, ki)):
+            a[self._held_list[j]] = -(p * e[j] + d * de[j] + i * integral[j])
+        for (_, vs, _, c, s), i in zip(self.attitudes, self._att_slots):
+            ax, ay, az = a[vs], a[vs + 1], a[vs + 2]  # the held attitude block, in D
+            a[vs:vs + 3] = (c * ax - s * ay, s * ax + c * ay, az)  # R_WD a_D: D -> W
+        return a
 
     def acceleration(self, q, v, integral, out=None):
         """a_0 (nv): the PID on the held coordinates, zero on the free ones."""
-        e, de = self.errors_and_rates(q, v)
-        a_held = -(self.kp * e + self.kd * de + self.ki * np.asarray(integral, dtype=float))
-        a0 = np.zeros(self.nv) if out is None else out
-        a0[self.held] = a_held
-        a0[self.free] = 0.0
-        for (_, vs, _, c, s), i in zip(self.attitudes, self._att_slots):
-            ax, ay, az = a_held[i], a_held[i + 1], a_held[i + 2]
-            a0[vs:vs + 3] = (c * ax - s * ay, s * ax + c * ay, az)  # R_WD a_D: D -> W
-        return a0
+        e, de = self.error_lists(np.asarray(q, dtype=float).tolist(), np.asarray(v, dtype=float).tolist())
+        a = self.acceleration_lists(e, de, np.asarray(integral, dtype=float).tolist())
+        if out is None:
+            return np.array(a)
+        out[:] = a
+        return out

@@ -61,18 +61,25 @@ class EndEffectorTask:
                 raise ValueError(f"task axes must be distinct letters of 'xyz', got {axes!r}")
             self.m = len(self.axes)
             self.R_WD = None
+        # The common cases without their NumPy steps: all three axes in order (no row
+        # selection: Drake's arrays are new already), the frame's origin (no R_WF p).
+        self._all_axes = self.pose or self.axes.tolist() == [0, 1, 2]
+        self._origin = not self.p.any()
 
     def evaluate(self, context, v):
         """(mu, mu', J, Jdot v) at the context's state (v its velocities); new arrays."""
         plant, F, W, p = self.plant, self.frame, self.world, self.p
         X = F.CalcPoseInWorld(context).GetAsMatrix34()  # (RigidTransform.multiply has a slow Python wrapper)
         R_WF = X[:, :3]
-        p_WP = R_WF @ p + X[:, 3]
+        p_WP = X[:, 3] if self._origin else R_WF @ p + X[:, 3]
         if not self.pose:
-            a = self.axes
-            J = plant.CalcJacobianTranslationalVelocity(context, _kV, F, p, W, W)[a]
-            bias = plant.CalcBiasTranslationalAcceleration(context, _kV, F, self._p_col, W, W)[a, 0]
-            mu = p_WP[a]
+            J = plant.CalcJacobianTranslationalVelocity(context, _kV, F, p, W, W)
+            bias = plant.CalcBiasTranslationalAcceleration(context, _kV, F, self._p_col, W, W)[:, 0]
+            if self._all_axes:
+                mu = p_WP
+            else:
+                a = self.axes
+                J, bias, mu = J[a], bias[a], p_WP[a]
         else:
             J = plant.CalcJacobianSpatialVelocity(context, _kV, F, p, W, W)[_VW]
             bias = plant.CalcBiasSpatialAcceleration(context, _kV, F, p, W, W).get_coeffs()[_VW]
