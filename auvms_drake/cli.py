@@ -44,9 +44,10 @@ def _resolved_scenario(args):
     """The scenario with the command line's overrides."""
     scenario = load_scenario(args.scenario)
     overrides = list(args.set or [])
-    if getattr(args, "implementation", None) is not None and scenario_kind(scenario) == "planar":
-        # First, so that an explicit --set controller.implementation=... still wins. (A 3-D
-        # scenario's controller has one implementation, the blocks.)
+    if getattr(args, "implementation", None) is not None:
+        # First, so that an explicit --set controller.implementation=... still wins. Both
+        # kinds have the two (planar: control/fused_controller.py; vehicle3d:
+        # control/fused_general_controller.py), bit-identical.
         overrides.insert(0, f"controller.implementation={args.implementation}")
     if getattr(args, "duration", None) is not None:
         overrides.append(f"duration={args.duration!r}")

@@ -38,8 +38,10 @@ from pydrake.systems.framework import LeafSystem, ValueProducer
 
 
 
-class GeneralizedForceSplit(LeafSystem):
-    """Ports in the module docstring.
+class ForceSplitMap:
+    """The split's arithmetic, shared by GeneralizedForceSplit and the fused controller
+    (control/fused_general_controller.py): the plant's structure read once, then plain
+    NumPy and float arithmetic per sample (no Drake calls).
 
     plant: the (nominal or simulated) plant, for its structure only; m: task axes.
     vehicle_body: the floating vehicle body (default: the plant's one floating body); for a
@@ -47,9 +49,8 @@ class GeneralizedForceSplit(LeafSystem):
     """
 
     def __init__(self, plant, m: int, vehicle_body: str | None = None, planar_joints=("x", "y", "psi")):
-        super().__init__()
-        nq, nv = plant.num_positions(), plant.num_velocities()
-        self._nv, self._m = nv, m
+        self.nq, self.nv, self.m = plant.num_positions(), plant.num_velocities(), m
+        nv = self.nv
         floating = [plant.get_body(i) for i in plant.GetFloatingBaseBodies()]
         if vehicle_body is not None:
             floating = [b for b in floating if b.name() == vehicle_body]
@@ -75,33 +76,17 @@ class GeneralizedForceSplit(LeafSystem):
         else:
             rest = [i for i in range(nv) if i not in self._vehicle_v]
             self._joint_map = np.eye(nv)[rest]
-        na = self._joint_map.shape[0]
+        self.na = self._joint_map.shape[0]
+        self.wrench_size = 3 if self.planar else 6
         # A selection (each row a single 1, as an actuation matrix's pseudo-inverse is up to
         # rounding): u = tau[rows], no product.
         picks = np.argmax(np.abs(self._joint_map), axis=1)
         selection = np.allclose(self._joint_map, np.eye(nv)[picks], rtol=0.0, atol=1e-12)
         self._joint_rows = picks if selection else None
-        self._tau_ct = self.DeclareVectorInputPort("tau_ct", m)
-        self._J = self.DeclareVectorInputPort("jacobian", m * nv)
-        self._null = self.DeclareVectorInputPort("null_space_force", nv)
-        self._q = self.DeclareVectorInputPort("q_measured", nq)
-        self._cache = self.DeclareCacheEntry(
-            "split",
-            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._split),
-            prerequisites_of_calc={p.ticket() for p in (self._tau_ct, self._J, self._null, self._q)},
-        )
-        deps = {self._cache.ticket()}
-        self.DeclareVectorOutputPort(
-            "body_wrench_B", 3 if self.planar else 6, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]),
-            prerequisites_of_calc=deps,
-        )
-        self.DeclareVectorOutputPort(
-            "joint_torques", na, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
-        )
 
     def generalized_force(self, J_flat, tau_ct, null):
-        """tau = J' tau_ct + null (nv)."""
-        return np.reshape(J_flat, (self._m, self._nv)).T @ tau_ct + null
+        """tau = J' tau_ct + null (nv); J_flat row-major (m*nv)."""
+        return np.reshape(J_flat, (self.m, self.nv)).T @ tau_ct + null
 
     def split(self, tau, q):
         """(body wrench, joint torques) of a generalized force tau at measured q."""
@@ -126,6 +111,39 @@ class GeneralizedForceSplit(LeafSystem):
         joints = tau[self._joint_rows] if self._joint_rows is not None else self._joint_map @ tau
         return wrench, joints
 
+
+class GeneralizedForceSplit(LeafSystem):
+    """Ports in the module docstring; arguments as ForceSplitMap's."""
+
+    def __init__(self, plant, m: int, vehicle_body: str | None = None, planar_joints=("x", "y", "psi")):
+        super().__init__()
+        self.map = ForceSplitMap(plant, m, vehicle_body, planar_joints)
+        self.planar = self.map.planar
+        self._tau_ct = self.DeclareVectorInputPort("tau_ct", m)
+        self._J = self.DeclareVectorInputPort("jacobian", m * self.map.nv)
+        self._null = self.DeclareVectorInputPort("null_space_force", self.map.nv)
+        self._q = self.DeclareVectorInputPort("q_measured", self.map.nq)
+        self._cache = self.DeclareCacheEntry(
+            "split",
+            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._split),
+            prerequisites_of_calc={p.ticket() for p in (self._tau_ct, self._J, self._null, self._q)},
+        )
+        deps = {self._cache.ticket()}
+        self.DeclareVectorOutputPort(
+            "body_wrench_B", self.map.wrench_size, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]),
+            prerequisites_of_calc=deps,
+        )
+        self.DeclareVectorOutputPort(
+            "joint_torques", self.map.na, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
+        )
+
+    def generalized_force(self, J_flat, tau_ct, null):
+        return self.map.generalized_force(J_flat, tau_ct, null)
+
+    def split(self, tau, q):
+        return self.map.split(tau, q)
+
     def _split(self, context, value):
-        tau = self.generalized_force(self._J.Eval(context), self._tau_ct.Eval(context), self._null.Eval(context))
-        value.set_value(self.split(tau, self._q.Eval(context)))
+        m = self.map
+        tau = m.generalized_force(self._J.Eval(context), self._tau_ct.Eval(context), self._null.Eval(context))
+        value.set_value(m.split(tau, self._q.Eval(context)))

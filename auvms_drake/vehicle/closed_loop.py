@@ -9,6 +9,10 @@
         --> body_wrench_B (6)   --> ZeroOrderHold --> Thrusters.wrench_B (allocation, limits, lag)
         --> joint_torques (na)  --> ZeroOrderHold --> joint effort limits --> plant / water actuation
 
+`controller.implementation: fused` builds the same sample as one LeafSystem instead
+(control/fused_general_controller.py, bit-identical outputs), whose outputs are discrete
+state: vehicle/simulation.py then adds no holds (VehicleControl.holds_its_outputs).
+
 The nominal model is a second MultibodyPlant parsed from the scenario's own model file, with
 the uncertainty applied per category (control/nominal_plant.py) and the scenario's water
 bodies (the trim float included: it is part of the vehicle as built) scaled the same way; it
@@ -24,7 +28,8 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from auvms_drake.control.controllers import assemble_controller
-from auvms_drake.control.force_split import GeneralizedForceSplit
+from auvms_drake.control.force_split import ForceSplitMap, GeneralizedForceSplit
+from auvms_drake.control.fused_general_controller import FusedGeneralController
 from auvms_drake.control.general_task import GeneralTaskModel
 from auvms_drake.control.nominal_plant import NominalPlant
 from auvms_drake.control.plant_task_model import PlantTaskModel
@@ -47,6 +52,8 @@ class VehicleControl:
     python_systems: list
     law: str
     m: int
+    # Outputs in discrete state (the fused controller): the plant side needs no holds.
+    holds_its_outputs: bool = False
 
 
 def _fill(values, n, key):
@@ -113,6 +120,13 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
         trajectory = Trajectory3D(c.trajectory, initial_point_W=start, key="controller.trajectory")
     except ValueError as e:
         raise ScenarioError(str(e)) from None
+
+    if c.implementation == "fused":
+        fused = FusedGeneralController(law, c, c.period, model,
+                                       ForceSplitMap(nominal.plant, m, vehicle_body=scenario.model.vehicle_body),
+                                       trajectory, initial_estimate(scenario, m))
+        fused.set_name(f"controller_{law.replace('-', '_')}_fused")
+        return VehicleControl(fused, model, trajectory, [fused], law, m, holds_its_outputs=True)
 
     b = DiagramBuilder()
     task_block = b.AddSystem(PlantTaskModel(model, c.period))

@@ -319,6 +319,10 @@ class VehicleControllerConfig:
     estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
     posture: PostureConfig = dc.field(default_factory=PostureConfig)
     trajectory: Trajectory3DConfig = dc.field(default_factory=Trajectory3DConfig)
+    # "blocks": one LeafSystem per block (vehicle/closed_loop.py), drawn by name in the
+    # diagram graph. "fused": the same functions in one LeafSystem
+    # (control/fused_general_controller.py), bit-identical outputs, faster: for batches.
+    implementation: str = "blocks"
 
 
 def _default_simulator():

@@ -47,6 +47,7 @@ _CHOICES = {
     "disturbance.frame": ("world", "body", "none"),
     "open_loop.thruster_command": ("wrench", "thrust"),
     "water.implementation": ("separate", "fused"),
+    "controller.implementation": ("blocks", "fused"),
     "controller.task": ("position",),  # the pose task exists as a model (control/task_kinematics.py), not yet as a study
 }
 

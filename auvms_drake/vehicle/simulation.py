@@ -326,11 +326,14 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None, controller
     if control is not None:
         # Sampled and held in C++ (as the planar diagram): the integrator's stages between
         # samples never call the Python controller.
-        period = scenario.controller.period
-        wrench_hold = builder.AddSystem(ZeroOrderHold(period, 6))
-        wrench_hold.set_name("body_wrench_hold")
-        builder.Connect(control.diagram.GetOutputPort("body_wrench_B"), wrench_hold.get_input_port())
-        builder.Connect(wrench_hold.get_output_port(), thrusters.GetInputPort("wrench_B"))
+        # A fused controller holds its outputs in discrete state itself.
+        wrench_port = control.diagram.GetOutputPort("body_wrench_B")
+        if not control.holds_its_outputs:
+            wrench_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, 6))
+            wrench_hold.set_name("body_wrench_hold")
+            builder.Connect(wrench_port, wrench_hold.get_input_port())
+            wrench_port = wrench_hold.get_output_port()
+        builder.Connect(wrench_port, thrusters.GetInputPort("wrench_B"))
     elif command.thruster_command == "thrust":
         source = ConstantVectorSource(_sized(command.thrust, len(units), "open_loop.thrust", "one per thruster"))
         builder.AddSystem(source)
@@ -363,10 +366,12 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None, controller
     # joint torques: given, or the constant hold at the initial configuration
     joint_port = None
     if na and control is not None:
-        torque_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, na))
-        torque_hold.set_name("joint_torque_hold")
-        builder.Connect(control.diagram.GetOutputPort("joint_torques"), torque_hold.get_input_port())
-        joint_port = torque_hold.get_output_port()
+        joint_port = control.diagram.GetOutputPort("joint_torques")
+        if not control.holds_its_outputs:
+            torque_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, na))
+            torque_hold.set_name("joint_torque_hold")
+            builder.Connect(joint_port, torque_hold.get_input_port())
+            joint_port = torque_hold.get_output_port()
     elif na:
         if command.joint_torques:
             torques = _sized(command.joint_torques, na, "open_loop.joint_torques", f"one per actuator: {n_act}")
@@ -424,11 +429,13 @@ def build_vehicle_simulation(scenario: VehicleScenario, meshcat=None, controller
     if control is not None:
         # Held too (as the planar diagram's diagnostics_hold): a logger reading the controller
         # after the sample's updates would run the Python controller a second time per sample.
-        diag_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, 3 * control.m))
-        diag_hold.set_name("diagnostics_hold")
-        builder.Connect(control.diagram.GetOutputPort("diagnostics"), diag_hold.get_input_port())
-        ports["diagnostics"] = diag_hold.get_output_port()
-        ports["wrench_command_B"] = wrench_hold.get_output_port()
+        ports["diagnostics"] = control.diagram.GetOutputPort("diagnostics")
+        if not control.holds_its_outputs:
+            diag_hold = builder.AddSystem(ZeroOrderHold(scenario.controller.period, 3 * control.m))
+            diag_hold.set_name("diagnostics_hold")
+            builder.Connect(ports["diagnostics"], diag_hold.get_input_port())
+            ports["diagnostics"] = diag_hold.get_output_port()
+        ports["wrench_command_B"] = wrench_port
     if joint_port is not None:
         ports["joint_torque"] = joint_port
     loggers = {}
