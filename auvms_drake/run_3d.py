@@ -15,11 +15,13 @@ The outputs are the planar run's kinds (runner.write_run), sized and named from 
 
 from __future__ import annotations
 
+import math
 import pathlib
 
 from auvms_drake.report.outputs import write_json, write_named_timeseries
 from auvms_drake.scenario_io import dump_scenario
 from auvms_drake.simulate import advance, tracking_metrics
+from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.vehicle.simulation import (
     METRIC_UNITS,
     build_vehicle_simulation,
@@ -47,6 +49,19 @@ def simulate_vehicle_run(scenario, controller: str = "none", realtime_rate: floa
     return sim, series, metrics
 
 
+def with_true_disturbance(scenario, sim, series) -> dict:
+    """The series with `tau_dis`, the true lumped task-space disturbance the estimator
+    estimates (report/disturbance_reconstruction.reconstruct_general, from the logged motion
+    with the controller's nominal model), when a controller ran and the log samples every
+    control period; else the series as they are."""
+    if sim.control is None or not math.isclose(scenario.log_period, scenario.controller.period):
+        return series
+    from auvms_drake.report.disturbance_reconstruction import reconstruct_general
+
+    tau_dis = reconstruct_general(series["t"], series["q"], series["v"], series["tau_ct"], sim.control.model)
+    return {**series, "tau_dis": tau_dis}
+
+
 def write_vehicle_run(directory, scenario, sim, series, metrics, record: bool = True):
     """Writes every output of the module docstring into `directory` (an existing empty
     folder; outputs.atomic_directory gives one that becomes --out only when all is written)."""
@@ -54,7 +69,10 @@ def write_vehicle_run(directory, scenario, sim, series, metrics, record: bool = 
     from auvms_drake.report.figures_3d import vehicle_run_figures
 
     directory = pathlib.Path(directory)
-    write_named_timeseries(directory, series, series_columns(series))
+    series, columns = with_true_disturbance(scenario, sim, series), series_columns(series)
+    if "tau_dis" in series:
+        columns["tau_dis"] = [f"tau_dis_{a}_N" for a in TASK_AXES[: series["tau_dis"].shape[1]]]
+    write_named_timeseries(directory, series, columns)
     write_json(directory / "metrics.json", {**metrics, "units": {k: METRIC_UNITS.get(k, "unstated") for k in metrics}})
     (directory / "scenario.yaml").write_text(dump_scenario(scenario))
     if record:

@@ -124,3 +124,29 @@ def test_montecarlo_ties_the_nominal_buoyancy_to_the_mass_unless_told_not_to():
         assert b["restoring"] != b["mass"]
         # Every other factor is the same draw either way (the stream does not move).
         assert {k: v for k, v in a.items() if k != "restoring"} == {k: v for k, v in b.items() if k != "restoring"}
+
+
+def test_the_reconstructed_disturbance_is_a_known_force_at_the_tool():
+    # Exact model, still water, no sensor or thruster lag: the only thing the nominal task
+    # dynamics do not explain is a constant world force F pushed at the tool point, so the
+    # true lumped task-space disturbance is F itself (J-bar' J' F = F), whatever the motion.
+    from auvms_drake.report.disturbance_reconstruction import reconstruct_general
+    from auvms_drake.vehicle.simulation import build_vehicle_simulation, scenario_plant, vehicle_timeseries
+    from auvms_drake.simulate import advance
+
+    scenario = apply_overrides(load_scenario("bluerov2_ideal"), ["duration=6"])
+    for unit in scenario.thrusters.units:
+        unit.time_constant = 0.0
+    plant = scenario_plant(scenario)[0]
+    tool = plant.GetFrameByName(scenario.model.tool_frame)
+    F = [0.6, -0.4, 0.5]
+    scenario.disturbance.frame, scenario.disturbance.body = "world", tool.body().name()
+    scenario.disturbance.p_BoQ_B = tool.GetFixedPoseInBodyFrame().translation().tolist()
+    scenario.disturbance.wrench = [*F, 0.0, 0.0, 0.0]
+    sim = build_vehicle_simulation(scenario, controller="nl-pid")
+    advance(sim, scenario.duration)
+    series = vehicle_timeseries(sim)
+    tau_dis = reconstruct_general(series["t"], series["q"], series["v"], series["tau_ct"], sim.control.model)
+    late = series["t"] >= 1.0
+    np.testing.assert_allclose(tau_dis[late].mean(axis=0), F, atol=1e-3)  # measured: 8e-5
+    assert np.abs(tau_dis[late] - F).max() < 0.01  # per 10 ms interval too (measured: 1.8e-3 N)

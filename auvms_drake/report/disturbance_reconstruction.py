@@ -29,7 +29,8 @@ row k + 1 are those computed at t_k and in effect over [t_k, t_k+1] (a logger sa
 held value just before the hold updates); row 0 repeats row 1. `reconstruct` returns its
 result in the same layout, so row k of tau_dis compares with row k of tau_dis_hat.
 
-Pure numerics (numpy and the nominal model); no Drake systems.
+Pure numerics (numpy and the nominal model); no Drake systems. `reconstruct_general` does the
+same for any AUVMS with the general task model (a second MultibodyPlant, evaluated only).
 """
 
 from __future__ import annotations
@@ -89,6 +90,35 @@ def reconstruct(t, q, v, tau_ct, model: NominalModel) -> np.ndarray:
     return out
 
 
+def reconstruct_general(t, q, v, tau_ct, model) -> np.ndarray:
+    """tau_dis of a run of any AUVMS (a 3-D vehicle), as `reconstruct` with the controller's
+    general task model (control/general_task.GeneralTaskModel): mu'_k = J(q_k) v_k and
+    Lambda^, eta^ at the interval's mid state, whose quaternions are renormalised. Same
+    layout and arguments as `reconstruct`, with q (n, nq), v (n, nv), tau_ct (n, m)."""
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    tau_ct = np.asarray(tau_ct, dtype=float)
+    n = len(t)
+    if n < 2:
+        raise ValueError("reconstruct needs at least two samples")
+    h = np.diff(t)
+    if not np.allclose(h, h[0], rtol=1e-6, atol=1e-12):
+        raise ValueError("reconstruct needs evenly spaced samples (the log period)")
+    integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
+    mu_dot = np.array([model.terms(q[k], v[k], integral).mu_dot for k in range(n)])
+    quaternions = [qs for qs, *_ in model.posture.attitudes]
+    out = np.empty((n, tau_ct.shape[1]))
+    for k in range(n - 1):
+        q_mid = 0.5 * (q[k + 1] + q[k])
+        for qs in quaternions:
+            q_mid[qs:qs + 4] /= np.linalg.norm(q_mid[qs:qs + 4])
+        terms = model.terms(q_mid, 0.5 * (v[k + 1] + v[k]), integral)
+        out[k + 1] = terms.Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + terms.eta - tau_ct[k + 1]
+    out[0] = out[1]
+    return out
+
+
 def model_for(scenario, params=None) -> NominalModel:
     """The controller's nominal model of a scenario (as controllers.make_controller builds it)."""
     from auvms_drake.planar.kinematics import RigidBodyParams
@@ -100,4 +130,4 @@ def model_for(scenario, params=None) -> NominalModel:
     )
 
 
-__all__ = ["reconstruct", "task_velocity", "task_velocity_and_model", "model_for"]
+__all__ = ["reconstruct", "reconstruct_general", "task_velocity", "task_velocity_and_model", "model_for"]

@@ -454,13 +454,14 @@ def estimator_figure(series, label: str, title: str):
     reconstruction.py; faint samples, moving mean over SMOOTH bold) and the estimate
     tau^_dis; below, the 2 s moving RMS of the estimate's error against the smoothed
     true value, per axis (log)."""
-    fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True, layout="constrained")
     t = series["t"]
     true, est = series["tau_dis"], series["tau_dis_hat"]
+    names = TASK_AXES[: true.shape[1]]
+    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, 2.85 * (len(names) + 1)), sharex=True, layout="constrained")
     smooth = moving_mean(t, true, SMOOTH)
     late = t >= min(5.0, t[-1])
     errors = []
-    for k, axis in enumerate("xy"):
+    for k, axis in enumerate(names):
         ax = axes[k]
         faint(ax, t, true[:, k], "0.5", alpha=0.3)
         ax.plot(t, smooth[:, k], color="k", lw=1.1,
@@ -474,16 +475,16 @@ def estimator_figure(series, label: str, title: str):
         ax.grid(True, alpha=0.3)
         err = moving_rms(t, smooth[:, k] - est[:, k], WINDOW)
         errors.append(err)
-        axes[2].plot(t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown")[k])
+        axes[-1].plot(t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink", "tab:gray")[k])
         ax.set_title(f"{axis}: mean after 5 s: true {np.mean(true[late, k]):.3f} N, estimate {np.mean(est[late, k]):.3f} N "
                      f"(faint samples clipped to the view)", fontsize=9)
-    _scale_for(axes[2], errors)
-    axes[2].set_ylabel("RMS of error (N)")
-    axes[2].set_xlabel("t (s)")
-    axes[2].set_title(f"estimation error: tau_dis (mean over {SMOOTH:g} s) - tau^_dis, RMS over {WINDOW:g} s", fontsize=9)
-    axes[2].grid(True, which="both", alpha=0.3)
-    axes[2].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
-    _legend_below(fig, axes[:2], ncol=1)
+    _scale_for(axes[-1], errors)
+    axes[-1].set_ylabel("RMS of error (N)")
+    axes[-1].set_xlabel("t (s)")
+    axes[-1].set_title(f"estimation error: tau_dis (mean over {SMOOTH:g} s) - tau^_dis, RMS over {WINDOW:g} s", fontsize=9)
+    axes[-1].grid(True, which="both", alpha=0.3)
+    axes[-1].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+    _legend_below(fig, axes[:-1], ncol=1)
     fig.suptitle(title)
     return fig
 

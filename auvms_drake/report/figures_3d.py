@@ -7,8 +7,9 @@
                               forward (+) and reverse (-) limits
     fig_tool_path.png         the tool tip (and the vehicle) in three projections of W,
                               with the desired path in a closed loop
-    closed loop also: fig_axis_error.png, fig_error_norm.png, fig_control_input.png
-    (the planar run's figures, per task axis: report/figures.py)
+    closed loop also: fig_axis_error.png, fig_error_norm.png, fig_control_input.png and
+    fig_estimator.png (the estimate against the true lumped disturbance):
+    the planar run's figures, per task axis (report/figures.py)
 
 Every array is read with its names (q_names, thruster_names, ...) from the series, so any
 plant's run is drawn; nothing here knows the planar model. The series are the true state
@@ -205,7 +206,8 @@ def vehicle_run_figures(series, directory, title, effort_limits=None) -> list[pa
     if len(series.get("joint_q_names", [])):
         written.append(save_figure(joints_figure(series, title, effort_limits), d / "fig_joints.png"))
     if "ee_desired" in series:  # closed loop: the planar run's tracking figures, per task axis
-        from auvms_drake.report.figures import axis_error_figure, control_input_figure, error_norm_figure
+        from auvms_drake.report.figures import (axis_error_figure, control_input_figure, error_norm_figure,
+                                                estimator_figure)
 
         law = str(series["controller_name"])
         runs = {law: series}
@@ -214,6 +216,8 @@ def vehicle_run_figures(series, directory, title, effort_limits=None) -> list[pa
             save_figure(error_norm_figure(runs, f"{title}: norm of the task error"), d / "fig_error_norm.png"),
             save_figure(control_input_figure(runs, f"{title}: task force and its smoothness"), d / "fig_control_input.png"),
         ]
+        if "tau_dis" in series:
+            written.append(save_figure(estimator_figure(series, law, f"{title}: disturbance estimator"), d / "fig_estimator.png"))
     return written
 
 
