@@ -331,7 +331,7 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario and write its outputs")
     scenario_args(run)
     run.add_argument("--controller", choices=CONTROLLERS,
-                     help="control law; none: open loop (the open_loop branch's commands) (default: proposed; for a 3-D scenario: none)")
+                     help="control law; none: open loop (the open_loop branch's commands), a 3-D scenario's default (default: proposed)")
     run.add_argument("--out", default="out/run",
                      help="output folder: new, empty, or an earlier run output, replaced whole on success; anything else is refused")
     run.add_argument("--duration", type=float, help="simulated seconds (default: the scenario's duration)")
