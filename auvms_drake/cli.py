@@ -381,7 +381,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--implementation", choices=("fused", "blocks"), default="fused",
             help="controller implementation of every run, replacing the scenario's (default: fused; "
-            "the outputs are bit-identical, fused is ~1.6x faster per run)",
+            "the outputs are bit-identical; fused is ~1.6x faster per planar run, ~1.3x per 3-D run)",
         )
 
     sw = sub.add_parser("sweep", help="vary scenario values over a grid (the paper's Figs. 14-16)")
