@@ -82,3 +82,12 @@ class TaskSpaceControlLaw(LeafSystem):
                 self._bias.Eval(context).tolist(),
             )
         )
+
+
+def law_gains(c, law: str):
+    """(fuzzy, pid, Kc, Lambda, estimator enabled, Gamma, kappa) of a controller branch for
+    one law, as the fused controllers read them (plain float lists)."""
+    return (
+        c.fuzzy, c.nlpid if law == "nl-pid" else c.lpid, [float(k) for k in c.Kc], [float(k) for k in c.Lambda],
+        c.estimator.enabled, [float(g) for g in c.Gamma], c.estimator.s_coupling,
+    )

@@ -29,7 +29,7 @@ from __future__ import annotations
 from pydrake.common.containers import namedview
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.control.control_law import task_force
+from auvms_drake.control.control_law import law_gains, task_force
 from auvms_drake.control.disturbance_estimator import estimate, upsilon_update
 from auvms_drake.control.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
 from auvms_drake.control.pid import pid_feedback, pid_integral_update, task_errors
@@ -52,13 +52,7 @@ class FusedController(LeafSystem):
         init = scenario.initial
         self._q_nominal = [init.psi, init.th1, init.th2]
         self._kp, self._kd, self._ki, self._posture_limit = list(ns.kp), list(ns.kd), list(ns.ki), ns.integral_limit
-        self._fuzzy = c.fuzzy
-        self._pid = c.nlpid if law == "nl-pid" else c.lpid
-        self._Kc = [float(k) for k in c.Kc]
-        self._Lambda = [float(k) for k in c.Lambda]
-        self._estimator = c.estimator.enabled
-        self._gamma = [float(g) for g in c.Gamma]
-        self._kappa = c.estimator.s_coupling
+        self._fuzzy, self._pid, self._Kc, self._Lambda, self._estimator, self._gamma, self._kappa = law_gains(c, law)
         self._q = self.DeclareVectorInputPort("q_measured", 5)
         self._v = self.DeclareVectorInputPort("v_measured", 5)
         x0 = FusedState.Zero()

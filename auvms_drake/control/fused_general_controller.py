@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.control.control_law import task_force
+from auvms_drake.control.control_law import law_gains, task_force
 from auvms_drake.control.disturbance_estimator import estimate, upsilon_update
 from auvms_drake.control.force_split import ForceSplitMap
 from auvms_drake.control.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
@@ -59,13 +59,7 @@ class FusedGeneralController(LeafSystem):
         self._posture, self._split = model.posture, split
         self._m, self._k = m, model.posture.size
         self._h = float(period)
-        self._fuzzy = c.fuzzy
-        self._pid = c.nlpid if law == "nl-pid" else c.lpid
-        self._Kc = [float(k) for k in c.Kc]
-        self._Lambda = [float(k) for k in c.Lambda]
-        self._estimator = c.estimator.enabled
-        self._gamma = [float(g) for g in c.Gamma]
-        self._kappa = c.estimator.s_coupling
+        self._fuzzy, self._pid, self._Kc, self._Lambda, self._estimator, self._gamma, self._kappa = law_gains(c, law)
         self._zeros = [0.0] * m
         self._q = self.DeclareVectorInputPort("q_measured", nominal.nq)
         self._v = self.DeclareVectorInputPort("v_measured", model.nv)

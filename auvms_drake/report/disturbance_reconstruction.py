@@ -63,22 +63,26 @@ def task_velocity(q, v, params) -> np.ndarray:
     ])
 
 
+def _checked_log(t, q, v, tau_ct):
+    """The logged arrays as floats and the sample intervals h; ValueError unless there are two
+    or more evenly spaced samples."""
+    t, q, v, tau_ct = (np.asarray(x, dtype=float) for x in (t, q, v, tau_ct))
+    if len(t) < 2:
+        raise ValueError("reconstruct needs at least two samples")
+    h = np.diff(t)
+    if not np.allclose(h, h[0], rtol=1e-6, atol=1e-12):
+        raise ValueError("reconstruct needs evenly spaced samples (the log period)")
+    return t, q, v, tau_ct, h
+
+
 def reconstruct(t, q, v, tau_ct, model: NominalModel) -> np.ndarray:
     """tau_dis (N, one row per sample, held-signal layout; see the module docstring).
 
     t (n,), q and v (n, 5): the true state logged every control period; tau_ct (n, 2):
     the logged command (row k + 1 in effect over [t_k, t_k+1]).
     """
-    t = np.asarray(t, dtype=float)
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    tau_ct = np.asarray(tau_ct, dtype=float)
+    t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
     n = len(t)
-    if n < 2:
-        raise ValueError("reconstruct needs at least two samples")
-    h = np.diff(t)
-    if not np.allclose(h, h[0], rtol=1e-6, atol=1e-12):
-        raise ValueError("reconstruct needs evenly spaced samples (the log period)")
     mu_dot = task_velocity(q, v, model.params)
     q_mid = 0.5 * (q[1:] + q[:-1])
     v_mid = 0.5 * (v[1:] + v[:-1])
@@ -95,16 +99,8 @@ def reconstruct_general(t, q, v, tau_ct, model) -> np.ndarray:
     general task model (control/general_task.GeneralTaskModel): mu'_k = J(q_k) v_k and
     Lambda^, eta^ at the interval's mid state, whose quaternions are renormalised. Same
     layout and arguments as `reconstruct`, with q (n, nq), v (n, nv), tau_ct (n, m)."""
-    t = np.asarray(t, dtype=float)
-    q = np.asarray(q, dtype=float)
-    v = np.asarray(v, dtype=float)
-    tau_ct = np.asarray(tau_ct, dtype=float)
+    t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
     n = len(t)
-    if n < 2:
-        raise ValueError("reconstruct needs at least two samples")
-    h = np.diff(t)
-    if not np.allclose(h, h[0], rtol=1e-6, atol=1e-12):
-        raise ValueError("reconstruct needs evenly spaced samples (the log period)")
     integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
     mu_dot = np.array([model.terms(q[k], v[k], integral).mu_dot for k in range(n)])
     quaternions = [qs for qs, *_ in model.posture.attitudes]
