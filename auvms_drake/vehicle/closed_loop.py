@@ -88,6 +88,8 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
     posture to hold and the trajectory's start)."""
     c = scenario.controller
     m = TASK_DIMENSIONS[c.task]
+    if m == 6:  # validate() refuses it too; this is for a scenario built in Python
+        raise ScenarioError("scenario key 'controller.task' = 'pose': not a closed loop yet (docs/control.md 10.2); use 'position'")
     for key in ("Kc", "Lambda", "Gamma"):
         if len(getattr(c, key)) != m:
             raise ScenarioError(f"scenario key 'controller.{key}' = {getattr(c, key)}: the {c.task} task has {m} axes")
@@ -114,8 +116,6 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
         raise ScenarioError(f"scenario key 'controller.posture': {e}") from None
     model = GeneralTaskModel(nominal, task, posture)
     start = tool_point_W(nominal.plant, q0, frame)
-    if m == 6:
-        raise ScenarioError("scenario key 'controller.task' = 'pose': the 3-D study's trajectory gives positions only; use 'position'")
     try:
         trajectory = Trajectory3D(c.trajectory, initial_point_W=start, key="controller.trajectory")
     except ValueError as e:
