@@ -112,17 +112,20 @@ class ForceSplitMap:
         return wrench, joints
 
 
-class GeneralizedForceSplit(LeafSystem):
-    """Ports in the module docstring; arguments as ForceSplitMap's."""
+class TaskForceSplitBlock(LeafSystem):
+    """The ports and the once-per-sample cache shared by the force-split blocks (this one and
+    the planar fast path, control/redundancy.RedundancyResolution): inputs tau_ct (m),
+    jacobian (m*nv), null_space_force (nv), q_measured (nq); outputs body_wrench_B
+    (wrench_size) and joint_torques (na), both from one `_split(context, value)` that sets
+    (wrench, joint torques)."""
 
-    def __init__(self, plant, m: int, vehicle_body: str | None = None, planar_joints=("x", "y", "psi")):
+    def __init__(self, m: int, nv: int, nq: int, wrench_size: int, na: int):
         super().__init__()
-        self.map = ForceSplitMap(plant, m, vehicle_body, planar_joints)
-        self.planar = self.map.planar
         self._tau_ct = self.DeclareVectorInputPort("tau_ct", m)
-        self._J = self.DeclareVectorInputPort("jacobian", m * self.map.nv)
-        self._null = self.DeclareVectorInputPort("null_space_force", self.map.nv)
-        self._q = self.DeclareVectorInputPort("q_measured", self.map.nq)
+        self._J = self.DeclareVectorInputPort("jacobian", m * nv)
+        self._null = self.DeclareVectorInputPort("null_space_force", nv)
+        self._q = self.DeclareVectorInputPort("q_measured", nq)
+        # Both outputs come from one split per sample.
         self._cache = self.DeclareCacheEntry(
             "split",
             ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._split),
@@ -130,12 +133,24 @@ class GeneralizedForceSplit(LeafSystem):
         )
         deps = {self._cache.ticket()}
         self.DeclareVectorOutputPort(
-            "body_wrench_B", self.map.wrench_size, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]),
-            prerequisites_of_calc=deps,
+            "body_wrench_B", wrench_size, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]), prerequisites_of_calc=deps
         )
         self.DeclareVectorOutputPort(
-            "joint_torques", self.map.na, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
+            "joint_torques", na, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
         )
+
+    def _split(self, context, value):
+        raise NotImplementedError
+
+
+class GeneralizedForceSplit(TaskForceSplitBlock):
+    """Ports in the module docstring; arguments as ForceSplitMap's."""
+
+    def __init__(self, plant, m: int, vehicle_body: str | None = None, planar_joints=("x", "y", "psi")):
+        split_map = ForceSplitMap(plant, m, vehicle_body, planar_joints)
+        super().__init__(m, split_map.nv, split_map.nq, split_map.wrench_size, split_map.na)
+        self.map = split_map
+        self.planar = split_map.planar
 
     def generalized_force(self, J_flat, tau_ct, null):
         return self.map.generalized_force(J_flat, tau_ct, null)

@@ -13,9 +13,7 @@
 
 from __future__ import annotations
 
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import LeafSystem, ValueProducer
-
+from auvms_drake.control.force_split import TaskForceSplitBlock
 from auvms_drake.control.task_space import body_wrench_and_joint_torques
 
 
@@ -26,26 +24,9 @@ def split_task_force(J, tau_ct, null, psi):
     return body_wrench_and_joint_torques(tau, psi)
 
 
-class RedundancyResolution(LeafSystem):
+class RedundancyResolution(TaskForceSplitBlock):
     def __init__(self):
-        super().__init__()
-        self._tau_ct = self.DeclareVectorInputPort("tau_ct", 2)
-        self._J = self.DeclareVectorInputPort("jacobian", 10)
-        self._null = self.DeclareVectorInputPort("null_space_force", 5)
-        self._q = self.DeclareVectorInputPort("q_measured", 5)
-        # Both outputs come from one split per sample.
-        self._cache = self.DeclareCacheEntry(
-            "split",
-            ValueProducer(allocate=lambda: AbstractValue.Make(object()), calc=self._split),
-            prerequisites_of_calc={p.ticket() for p in (self._tau_ct, self._J, self._null, self._q)},
-        )
-        deps = {self._cache.ticket()}
-        self.DeclareVectorOutputPort(
-            "body_wrench_B", 3, lambda c, o: o.SetFromVector(self._cache.Eval(c)[0]), prerequisites_of_calc=deps
-        )
-        self.DeclareVectorOutputPort(
-            "joint_torques", 2, lambda c, o: o.SetFromVector(self._cache.Eval(c)[1]), prerequisites_of_calc=deps
-        )
+        super().__init__(m=2, nv=5, nq=5, wrench_size=3, na=2)
 
     def _split(self, context, value):
         value.set_value(
