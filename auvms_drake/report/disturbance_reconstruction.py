@@ -102,7 +102,10 @@ def reconstruct_general(t, q, v, tau_ct, model) -> np.ndarray:
     t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
     n = len(t)
     integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
-    mu_dot = np.array([model.terms(q[k], v[k], integral).mu_dot for k in range(n)])
+    mu_dot = np.empty((n, tau_ct.shape[1]))
+    for k in range(n):  # mu' = J v needs the task's kinematics only, not the dynamics terms
+        model.nominal.set_state(q[k], v[k])
+        mu_dot[k] = model.task.evaluate(model.nominal.context, v[k])[1]
     quaternions = [qs for qs, *_ in model.posture.attitudes]
     out = np.empty((n, tau_ct.shape[1]))
     for k in range(n - 1):
