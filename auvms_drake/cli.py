@@ -106,6 +106,7 @@ def _run_vehicle(args, scenario) -> int:
     """`auvms run` of a 3-D vehicle scenario (open loop or a law): the outputs of run_3d.py."""
     from auvms_drake.report.outputs import atomic_directory, check_replaceable
     from auvms_drake.run_3d import simulate_vehicle_run, write_vehicle_run
+    from auvms_drake.studies.ranking import error_unit
 
     _check_vehicle_controller(args, scenario)
     if args.meshcat:
@@ -121,7 +122,8 @@ def _run_vehicle(args, scenario) -> int:
     end = metrics["vehicle_end_W"]
     where = f"vehicle at ({end[0]:.2f}, {end[1]:.2f}, {end[2]:.2f}) m"
     if "tracking" in metrics:
-        where = "max error " + ", ".join(f"{a} {1000 * m['max_error']:.2f} mm" for a, m in metrics["tracking"].items())
+        where = "max error " + ", ".join(f"{a} {1000 * m['max_error']:.2f} {error_unit(k)}"
+                                         for k, (a, m) in enumerate(metrics["tracking"].items()))
     print(
         f"{args.controller}: simulated {scenario.duration:g} s of {scenario.name} (3-D) in {metrics['wall_time_s']:.2f} s "
         f"({metrics['realtime_factor']:.0f}x real time); {where}; outputs in {args.out}"
@@ -166,10 +168,12 @@ def cmd_table2(args) -> int:
 def _table2_vehicle(args, scenario) -> int:
     """`auvms table2` on a 3-D scenario: the three laws, their errors per axis and ranking."""
     from auvms_drake.run_3d import vehicle_table2
+    from auvms_drake.studies.ranking import error_unit
 
     results = vehicle_table2(scenario, args.out)
     for name, axes in results.items():
-        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
+        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} {error_unit(k)} RMS {1000 * m['rms']:.3f} {error_unit(k)}"
+                                        for k, (a, m) in enumerate(axes.items())))
     print(f"table in {args.out}/table2.md (no paper numbers exist for a 3-D vehicle)")
     return 0
 

@@ -21,11 +21,11 @@ import pathlib
 from auvms_drake.report.outputs import write_json, write_named_timeseries
 from auvms_drake.scenario_io import dump_scenario
 from auvms_drake.simulate import advance, tracking_metrics
-from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.vehicle.simulation import (
     METRIC_UNITS,
     build_vehicle_simulation,
     series_columns,
+    task_axis_columns,
     vehicle_metrics,
     vehicle_timeseries,
 )
@@ -71,7 +71,7 @@ def write_vehicle_run(directory, scenario, sim, series, metrics, record: bool = 
     directory = pathlib.Path(directory)
     series, columns = with_true_disturbance(scenario, sim, series), series_columns(series)
     if "tau_dis" in series:
-        columns["tau_dis"] = [f"tau_dis_{a}_N" for a in TASK_AXES[: series["tau_dis"].shape[1]]]
+        columns["tau_dis"] = task_axis_columns("tau_dis_{}", "N", series["tau_dis"].shape[1])
     write_named_timeseries(directory, series, columns)
     write_json(directory / "metrics.json", {**metrics, "units": {k: METRIC_UNITS.get(k, "unstated") for k in metrics}})
     (directory / "scenario.yaml").write_text(dump_scenario(scenario))
@@ -114,7 +114,8 @@ def vehicle_table2(scenario, out, controllers=None) -> dict:
         return [f"| {name} | " + " | ".join(f"{1000 * source[name][a][m]:.4g}" for a in axes for m in METRICS) + " |"
                 for name in controllers]
 
-    lines = [f"# Table 2 on a 3-D vehicle: task-space error (mm), scenario '{scenario.name}', seed {scenario.seed}", "",
+    units = "mm" if len(axes) <= 3 else "mm; rx, ry, rz: mrad"
+    lines = [f"# Table 2 on a 3-D vehicle: task-space error ({units}), scenario '{scenario.name}', seed {scenario.seed}", "",
              "ME = max |e|, RMS over the logged samples, L2 = sqrt(integral e^2 dt) (mm s^0.5), over the whole run.",
              "", header, rule, *rows(results)]
     if all(after.values()):
@@ -125,10 +126,11 @@ def vehicle_table2(scenario, out, controllers=None) -> dict:
     lines += ["", "Wall time per run (s): " + ", ".join(f"{n} {walls[n]:.1f}" for n in controllers)]
     with atomic_directory(out, kind="table2") as tmp:
         write_json(tmp / "table2.json", {"ours": results, "ours_after_5s": after, "ranking": ranking,
-                                         "wall_time_s": walls, "units": "m"})
+                                         "wall_time_s": walls, "units": "m" if len(axes) <= 3 else "m; rx, ry, rz: rad"})
         with open(tmp / "table2.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["controller", "axis", "metric", "whole_run_m", "after_5s_m"])
+            w.writerow(["controller", "axis", "metric", "whole_run_m_or_rad", "after_5s_m_or_rad"] if len(axes) > 3
+                       else ["controller", "axis", "metric", "whole_run_m", "after_5s_m"])
             for name in controllers:
                 for a in axes:
                     for m in METRICS:

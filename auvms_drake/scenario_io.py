@@ -106,12 +106,12 @@ def _broadcast(path: str, item_tp, value, sizes=None) -> list:
     return [value] * size
 
 
-def broadcast_value(key: str, value, schema=Scenario):
+def broadcast_value(key: str, value, schema=Scenario, task=None):
     """`value` as `--set`/a YAML file would load it for `key` of `schema` (the planar
-    Scenario or a VehicleScenario): a number given to a fixed-size list of numbers becomes
-    that list (see `_broadcast`); anything else as is."""
+    Scenario or a VehicleScenario, whose controller.task is `task`): a number given to a
+    fixed-size list of numbers becomes that list (see `_broadcast`); anything else as is."""
     is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
-    sizes = _sizes_for(schema)
+    sizes = _sizes_for(schema, task)
     if key in sizes and is_number and _item_type(key, schema) in (float, int):
         return [value] * sizes[key]
     return value  # loaded as given: a wrong one gets the same message as from --set
@@ -177,13 +177,14 @@ def _defaults_for_kind(data: dict, source: str):
     raise ScenarioError(f"{source}: scenario key 'kind' = {kind!r}: use one of {', '.join(KINDS)} (absent: planar)")
 
 
-def _sizes_for(schema) -> dict:
-    """Fixed list sizes of a schema's keys (the scalar-to-list rule and `validate`)."""
+def _sizes_for(schema, task=None) -> dict:
+    """Fixed list sizes of a schema's keys (the scalar-to-list rule and `validate`); for a
+    vehicle scenario the controller's per-axis gains have one entry per axis of `task`."""
     if schema is Scenario:
         return _SIZES
-    from auvms_drake.vehicle.scenario_checks import SIZES
+    from auvms_drake.vehicle.scenario_checks import sizes_for_task
 
-    return SIZES
+    return sizes_for_task(task)
 
 
 def scenario_kind(scenario) -> str:
@@ -208,7 +209,9 @@ def _load_text(text: str, defaults, source: str):
     if defaults is None:
         defaults = _defaults_for_kind(data, source)
     schema = type(defaults)
-    _check_keys_and_types(schema, data, sizes=_sizes_for(schema))  # broadcasts scalars given to lists, in place
+    given = data.get("controller")
+    task = given.get("task") if isinstance(given, dict) and "task" in given else getattr(getattr(defaults, "controller", None), "task", None)
+    _check_keys_and_types(schema, data, sizes=_sizes_for(schema, task))  # broadcasts scalars given to lists, in place
     if data != as_given:
         text = yaml_dump(data)  # union tags survive as _tag (yaml_load_data / yaml_dump)
     try:

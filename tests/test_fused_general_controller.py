@@ -14,13 +14,13 @@ SCENARIO = "bluerov2_heavy_alpha"
 DURATION = 3.5
 
 
-def scenario_for(implementation, *overrides, duration=DURATION):
-    return apply_overrides(load_scenario(SCENARIO),
+def scenario_for(implementation, *overrides, duration=DURATION, name=SCENARIO):
+    return apply_overrides(load_scenario(name),
                            [f"duration={duration}", f"controller.implementation={implementation}", *overrides])
 
 
-def series_for(law, implementation, *overrides):
-    scenario = scenario_for(implementation, *overrides)
+def series_for(law, implementation, *overrides, name=SCENARIO):
+    scenario = scenario_for(implementation, *overrides, name=name)
     sim = build_vehicle_simulation(scenario, controller=law)
     sim.simulator.Initialize()
     sim.simulator.AdvanceTo(scenario.duration)
@@ -56,6 +56,16 @@ def test_fused_series_are_bit_identical_to_the_blocks(law):
     assert f"controller_{law.replace('-', '_')}_fused" in names
     assert not names & {"body_wrench_hold", "joint_torque_hold", "diagnostics_hold"}
     assert {"body_wrench_hold", "joint_torque_hold", "diagnostics_hold"} <= {s.get_name() for s in blocks_sim.diagram.GetSystems()}
+
+
+@pytest.mark.parametrize("law", ["proposed", "l-pid"])
+def test_fused_pose_task_is_bit_identical_to_the_blocks(law):
+    # The 6-axis pose task (every effect on, as bluerov2_pose ships): numpy's solve in the
+    # estimator (m > 3), the held orientation in the reference, the least-squares posture.
+    _, blocks = series_for(law, "blocks", name="bluerov2_pose")
+    _, fused = series_for(law, "fused", name="bluerov2_pose")
+    assert_series_identical(blocks, fused)
+    assert blocks["tau_ct"].shape[1] == 6 and np.ptp(blocks["tau_ct"][:, 3:], axis=0).min() > 0.0
 
 
 def test_fused_without_estimator_matches_too():

@@ -256,6 +256,46 @@ def test_3d_point_task_posture_force_produces_the_posture_pid_acceleration(rov, 
         np.testing.assert_allclose(J @ vdot, 0.0, atol=1e-9)  # the vehicle carries the tool
 
 
+def test_pose_task_posture_force_moves_the_vehicle_to_carry_the_tool_point(rov, rng):
+    """The 6-axis pose task leaves a 4-dimensional null space. With F = Lambda J M^-1 h,
+    tau = J' F + N' tau_0 moves the nominal model with (I - Jbar J) a, Jbar = M^-1 J' Lambda,
+    where a is the posture PID's a_0 on the attitude and the joints and, on the vehicle's
+    translation, the least-squares a_f that cancels the tool-point acceleration J a_0 would
+    cause (numpy's lstsq here). With a_f = 0 the projection would undo an arm correction with
+    the light arm itself (docs/control.md 10.3)."""
+    nominal = NominalPlant(rov["add"], rov["bodies"], factor=0.8, rho=rov["scenario"].water.density)
+    q_nominal = rov["q0"].copy()
+    kp, kd, ki = rng.uniform(1, 5, 7), rng.uniform(1, 5, 7), rng.uniform(0, 2, 7)
+    R_WD = RotationMatrix(AngleAxis(0.4, [0.6, 0.0, 0.8])).matrix()
+    task = EndEffectorTask(nominal.plant, TOOL, pose=True, R_WD=R_WD)
+    posture = Posture(nominal.plant, q_nominal, kp, kd, ki)
+    block = PlantTaskModel(GeneralTaskModel(nominal, task, posture))
+    moved_joints = []
+    for _ in range(4):
+        q, v = _random_state(rng, q_nominal, spread=0.3)
+        integral = rng.uniform(-0.5, 0.5, 7)
+        out, _ = _block_outputs(block, q, v, integral)
+        J, tau_null = out["jacobian"].reshape(6, 10), out["null_space_force"]
+        M, h = nominal.dynamics(q, v)
+        Minv_Jt = np.linalg.solve(M, J.T)
+        Lambda = np.linalg.inv(J @ Minv_Jt)
+        F = Lambda @ J @ np.linalg.solve(M, h)
+        vdot = np.linalg.solve(M, J.T @ F + tau_null - h)
+        # a_0 on the held coordinates: the posture PID (its error functions are tested above).
+        e, de = posture.errors_and_rates(q, v)
+        a = np.zeros(10)
+        a[posture.held] = -(kp * e + kd * de + ki * integral)
+        yaw0 = posture.attitudes[0][2]
+        a[:3] = yaw0 @ a[:3]  # the attitude block acts about D's axes: in W
+        a[3:6] = np.linalg.lstsq(J[:, 3:6], -J @ a, rcond=None)[0]
+        expected = a - Minv_Jt @ Lambda @ (J @ a)
+        np.testing.assert_allclose(vdot, expected, atol=1e-8)
+        np.testing.assert_allclose(J @ vdot, 0.0, atol=1e-8)  # the tool's pose feels nothing (Lambda: cond ~1e5)
+        moved_joints.append(np.dot(vdot[6:], a[6:]) / np.dot(a[6:], a[6:]))
+    # The arm's correction survives the projection in part: without a_f it would nearly vanish.
+    assert np.mean(moved_joints) > 0.2, moved_joints
+
+
 def test_posture_integral_is_the_clipped_forward_euler_of_the_error(rov, rng):
     nominal = NominalPlant(rov["add"], [], factor=1.0)
     posture = Posture(nominal.plant, rov["q0"], [1] * 7, [1] * 7, [1] * 7, integral_limit=0.3)

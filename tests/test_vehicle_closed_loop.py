@@ -100,7 +100,7 @@ def test_cli_montecarlo_and_sweep_run_on_the_3d_vehicle(tmp_path):
 
 
 @pytest.mark.parametrize("setting, message", [
-    ("controller.Kc=[1,2]", "'controller.Kc' = [1.0, 2.0]: expected 3 values"),
+    ("controller.Kc=[1,2]", "'controller.Kc' = [1.0, 2.0]: the position task has 3 axes (x, y, z)"),
     ("controller.uncertainty=0", "'controller.uncertainty' = 0.0: must be > 0"),
     ("controller.posture.joint_kp=[1,2]", "'controller.posture.joint_kp' = [1.0, 2.0]: expected 1 or 4 values"),
 ])

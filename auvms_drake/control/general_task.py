@@ -11,12 +11,15 @@ structure: M^, h^ from the nominal plant (nominal_plant.py), mu, J, Jdot v from 
     tau_null = N' (M^ a_0 + h^) = M^ a_0 + h^ - J' Lambda (J a_0 + J M^-1 h^)
 
 a_0 on the free coordinates (a floating body's translation, prismatic joints): where the task
-Jacobian's free columns J_f have full row rank m (a point task: J_f = S, the axis selection,
-for any vehicle) they are chosen as a_f = -J_f^+ J a_0|held, so that J a_0 = 0 and the posture
-moves in the null space with the vehicle carrying the end effector: N' (M^ a_0 + h^) then
-produces exactly a_0 in the nominal model. Otherwise (the 6-axis pose task: a vehicle's three
-translations cannot keep a pose) a_f = 0 and the projection gives the dynamically consistent
-part (I - Jbar J) a_0.
+Jacobian's free columns J_f are constant they are chosen as a_f = -J_f^+ J a_0|held, the
+least-squares choice. With full row rank m (a point task: J_f = S, the axis selection, for
+any vehicle) that makes J a_0 = 0: the posture moves in the null space with the vehicle
+carrying the end effector, and N' (M^ a_0 + h^) produces exactly a_0 in the nominal model.
+For the 6-axis pose task (J_f = [I; 0]: a vehicle's translation moves the tool point, not
+its orientation) a_f cancels the posture's tool-point acceleration and the projection
+removes what remains, the tool rotation, by the dynamically consistent (I - Jbar J). Without
+a_f, that projection would undo an arm-joint correction with the light arm itself (Jbar
+weights by M^-1): the arm drifted by 3 rad in 10 s of the pose study (docs/control.md 10.3).
 """
 
 from __future__ import annotations
@@ -79,9 +82,10 @@ class GeneralTaskModel:
         self._a0 = np.zeros(self.nv)
         free = posture.free
         J_f = _constant_free_columns(nominal, task, free) if len(free) else None
-        # a_f = P (J a_0|held) with P = -J_f^+, where J_f is constant with full row rank m.
+        # a_f = P (J a_0|held) with P = -J_f^+, where J_f is constant: the least-squares a_f
+        # (exact, J a_0 = 0, when J_f has full row rank m; module docstring).
         self._free_map = None
-        if J_f is not None and np.linalg.matrix_rank(J_f) == self.m:
+        if J_f is not None and J_f.any():
             self._free_map = -np.linalg.pinv(J_f)
 
     def terms(self, q, v, integral) -> GeneralTaskTerms:

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from auvms_drake.control.controller_names import WITH_OPEN_LOOP  # noqa: E402
-from auvms_drake.studies.ranking import TASK_AXES  # noqa: E402
+from auvms_drake.studies.ranking import TASK_AXES, error_unit, force_unit  # noqa: E402
 from auvms_drake.studies.statistics import moving_rms  # noqa: E402
 
 COLORS = dict(zip(WITH_OPEN_LOOP, ("tab:blue", "tab:orange", "tab:green", "tab:gray")))  # proposed, nl-pid, l-pid, none
@@ -31,6 +31,7 @@ SMOOTH = 0.25
 BOLD = dict(lw=1.6)
 LIMIT = dict(color="tab:red", ls="--", lw=0.9)
 MM = 1000.0
+
 
 
 # ---------------------------------------------------------------- helpers
@@ -369,21 +370,24 @@ def control_input_figure(runs: dict, title: str):
     commands: 2 s moving RMS of ||d tau_ct / dt|| and of ||d thrust / dt||, log scale."""
     fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True, layout="constrained")
     roughness = {1: [], 2: []}
+    # A pose task's moments (N m) are left out of the norms: the force axes' (N) only.
+    forces = slice(0, 3)
     for name, s in runs.items():
         t, c = s["t"], _color(name)
-        norm = np.linalg.norm(s["tau_ct"], axis=1)
+        norm = np.linalg.norm(s["tau_ct"][:, forces], axis=1)
         faint(axes[0], t, norm, c)
         axes[0].plot(t, moving_rms(t, norm, WINDOW), color=c, label=name, **BOLD)
         late = t >= min(5.0, t[-1])
         for k, key in ((1, "tau_ct"), (2, "thrust")):
-            rough = rate_rms(t, s[key])
+            rough = rate_rms(t, s[key][:, forces] if key == "tau_ct" else s[key])
             roughness[k].append(rough)
             axes[k].plot(t, rough, color=c, label=name, **BOLD)
             axes[k].plot([], [], " ", label=f"  {name}: mean {np.mean(rough[late]):.3g} N/s after 5 s")
     skip = int(np.searchsorted(next(iter(runs.values()))["t"], 1.0))  # the first second starts from rest
     for k in (1, 2):
         _scale_for(axes[k], roughness[k], skip)
-    axes[0].set_ylabel("||tau_ct|| (N)")
+    pose = next(iter(runs.values()))["tau_ct"].shape[1] > 3
+    axes[0].set_ylabel("||tau_ct|| (N" + ", force axes)" if pose else "||tau_ct|| (N)")
     axes[0].set_title(f"task force command (faint: 100 Hz samples; bold: RMS over {WINDOW:g} s)", fontsize=9)
     axes[1].set_ylabel("RMS ||d tau_ct/dt|| (N/s)")
     axes[1].set_title(f"roughness of the task force command (RMS over {WINDOW:g} s; lower is smoother)", fontsize=9)
@@ -405,21 +409,29 @@ def control_input_figure(runs: dict, title: str):
 
 # ---------------------------------------------------------------- errors
 def error_norm_figure(runs: dict, title: str):
-    """||mu_d - mu|| in mm, log scale: 100 Hz samples faint, 2 s moving RMS bold."""
-    fig, ax = plt.subplots(figsize=(10, 4.5), layout="constrained")
-    samples = []
-    for name, s in runs.items():
-        t, c = s["t"], _color(name)
-        e = MM * np.linalg.norm(s["ee_desired"] - s["ee"], axis=1)
-        faint(ax, t, _positive(e, 1e-4), c)
-        ax.semilogy(t, _positive(moving_rms(t, e, WINDOW), 1e-4), color=c, label=name, **BOLD)
-        samples.append(e[t >= min(1.0, t[-1])])
-    log_bottom(ax, samples)
-    ax.set_ylabel("||mu_d - mu|| (mm, log)")
-    ax.set_xlabel("t (s)")
-    ax.set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+    """||mu_d - mu|| in mm, log scale: 100 Hz samples faint, 2 s moving RMS bold. A pose
+    task (6 axes) gets two panels, the tool point's error (mm) and the orientation's (mrad):
+    one norm over metres and radians would mean nothing."""
+    m = next(iter(runs.values()))["ee"].shape[1]
+    groups = [(slice(0, min(m, 3)), "||mu_d - mu||" if m <= 3 else "||p_d - p_WT||", "mm")]
+    if m > 3:
+        groups.append((slice(3, m), "||phi error||", "mrad"))
+    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 4.5 * len(groups)), sharex=True, layout="constrained",
+                             squeeze=False)
+    for ax, (cols, label, unit) in zip(axes[:, 0], groups):
+        samples = []
+        for name, s in runs.items():
+            t, c = s["t"], _color(name)
+            e = MM * np.linalg.norm(s["ee_desired"][:, cols] - s["ee"][:, cols], axis=1)
+            faint(ax, t, _positive(e, 1e-4), c)
+            ax.semilogy(t, _positive(moving_rms(t, e, WINDOW), 1e-4), color=c, label=name, **BOLD)
+            samples.append(e[t >= min(1.0, t[-1])])
+        log_bottom(ax, samples)
+        ax.set_ylabel(f"{label} ({unit}, log)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[0, 0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
     fig.suptitle(title)
     return fig
 
@@ -428,7 +440,8 @@ def axis_error_figure(runs: dict, title: str):
     """Per axis: |e| = |mu_d - mu| in mm, log scale: 100 Hz samples faint, 2 s moving
     RMS bold."""
     names = TASK_AXES[: next(iter(runs.values()))["ee"].shape[1]]
-    fig, axes = plt.subplots(len(names), 1, figsize=(10, 3.25 * len(names)), sharex=True, layout="constrained")
+    height = 3.25 if len(names) <= 3 else 2.4
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, height * len(names)), sharex=True, layout="constrained")
     for k, axis in enumerate(names):
         ax = axes[k]
         samples = []
@@ -439,7 +452,7 @@ def axis_error_figure(runs: dict, title: str):
             ax.semilogy(t, _positive(moving_rms(t, e, WINDOW), 1e-4), color=c, label=name, **BOLD)
             samples.append(e[t >= min(1.0, t[-1])])
         log_bottom(ax, samples, share=5.0)  # |e| of one axis dips to 0 at each crossing
-        ax.set_ylabel(f"|error {axis}| (mm, log)")
+        ax.set_ylabel(f"|error {axis}| ({error_unit(k)}, log)")
         ax.grid(True, which="both", alpha=0.3)
     axes[-1].set_xlabel("t (s)")
     axes[0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
@@ -457,7 +470,8 @@ def estimator_figure(series, label: str, title: str):
     t = series["t"]
     true, est = series["tau_dis"], series["tau_dis_hat"]
     names = TASK_AXES[: true.shape[1]]
-    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, 2.85 * (len(names) + 1)), sharex=True, layout="constrained")
+    height = 2.85 if len(names) <= 3 else 2.3
+    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, height * (len(names) + 1)), sharex=True, layout="constrained")
     smooth = moving_mean(t, true, SMOOTH)
     late = t >= min(5.0, t[-1])
     errors = []
@@ -471,15 +485,16 @@ def estimator_figure(series, label: str, title: str):
         lo, hi = np.min(both), np.max(both)
         pad = 0.3 * (hi - lo)
         ax.set_ylim(lo - pad, hi + pad)
-        ax.set_ylabel(f"task force {axis} (N)")
+        ax.set_ylabel(f"task force {axis} ({force_unit(k)})")
         ax.grid(True, alpha=0.3)
         err = moving_rms(t, smooth[:, k] - est[:, k], WINDOW)
         errors.append(err)
         axes[-1].plot(t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink", "tab:gray")[k])
-        ax.set_title(f"{axis}: mean after 5 s: true {np.mean(true[late, k]):.3f} N, estimate {np.mean(est[late, k]):.3f} N "
+        u = force_unit(k)
+        ax.set_title(f"{axis}: mean after 5 s: true {np.mean(true[late, k]):.3g} {u}, estimate {np.mean(est[late, k]):.3g} {u} "
                      f"(faint samples clipped to the view)", fontsize=9)
     _scale_for(axes[-1], errors)
-    axes[-1].set_ylabel("RMS of error (N)")
+    axes[-1].set_ylabel("RMS of error (N" + (", N m" if len(names) > 3 else "") + ")")
     axes[-1].set_xlabel("t (s)")
     axes[-1].set_title(f"estimation error: tau_dis (mean over {SMOOTH:g} s) - tau^_dis, RMS over {WINDOW:g} s", fontsize=9)
     axes[-1].grid(True, which="both", alpha=0.3)

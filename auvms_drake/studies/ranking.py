@@ -15,6 +15,17 @@ AXES = ("x", "y")  # the planar task's (and the paper's Table 2)
 # Names of the task axes, in order: the planar task is (x, y), the 3-D point task (x, y, z),
 # the pose task adds the orientation error's components (rx, ry, rz).
 TASK_AXES = ("x", "y", "z", "rx", "ry", "rz")
+
+
+def error_unit(k: int) -> str:
+    """The printed unit of task axis k's error (x 1000): mm on a position axis, mrad on the
+    pose task's rotational axes rx, ry, rz (k >= 3)."""
+    return "mm" if k < 3 else "mrad"
+
+
+def force_unit(k: int) -> str:
+    """The unit of task axis k's force: N, or N m on a rotational axis."""
+    return "N" if k < 3 else "N m"
 METRICS = ("max_error", "rms", "l2")
 METRIC_NAMES = {"max_error": "ME", "rms": "RMS", "l2": "L2"}
 DEFAULT_REL_TOL = 0.01

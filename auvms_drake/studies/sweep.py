@@ -102,7 +102,8 @@ def parse_param(text: str, scenario: Scenario) -> tuple[str, list]:
             raise ScenarioError(f"--param '{text}': values must be YAML scalars or [lists]") from None
     if not values or any(v is None for v in values):
         raise ScenarioError(f"--param '{text}': empty value")
-    return key, [broadcast_value(key, v, type(scenario)) for v in values]  # the rule of --set and YAML files
+    task = getattr(scenario.controller, "task", None)
+    return key, [broadcast_value(key, v, type(scenario), task) for v in values]  # the rule of --set and YAML files
 
 
 def _yaml(value) -> str:

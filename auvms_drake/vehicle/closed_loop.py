@@ -2,7 +2,9 @@
 
     q_measured, v_measured (StateSensors)
         --> controller_<law>  (control/controllers.assemble_controller, the planar wiring)
-              desired_trajectory   Trajectory3D from the tool's initial point p_WT(0)
+              desired_trajectory   Trajectory3D from the tool's initial point p_WT(0) (task
+                                   "position"), or HeldOrientation of it (task "pose": the
+                                   tool's initial orientation R_WT(0) held)
               plant_task_model     PlantTaskModel(GeneralTaskModel(NominalPlant, EndEffectorTask, Posture))
               fuzzy_pid | pid_feedback, control_law_<law>, disturbance_estimator
               force_split          GeneralizedForceSplit
@@ -33,6 +35,7 @@ from auvms_drake.control.fused_general_controller import FusedGeneralController
 from auvms_drake.control.general_task import GeneralTaskModel
 from auvms_drake.control.nominal_plant import NominalPlant
 from auvms_drake.control.plant_task_model import PlantTaskModel
+from auvms_drake.control.pose_reference import HeldOrientation
 from auvms_drake.control.posture import Posture
 from auvms_drake.control.task_kinematics import EndEffectorTask
 from auvms_drake.control.trajectory3d import Trajectory3D
@@ -68,16 +71,26 @@ def _fill(values, n, key):
 
 def initial_estimate(scenario, m: int) -> np.ndarray:
     """The estimator's random initial value, uniform in +/- initial_range per axis, drawn
-    from the scenario's seed (the planar rule, control/controllers.initial_estimate)."""
-    r = scenario.controller.estimator.initial_range
-    return np.random.default_rng([scenario.seed, 22]).uniform(-r, r, m)
+    from the scenario's seed (the planar rule, control/controllers.initial_estimate); the
+    pose task's orientation axes then draw theirs in +/- orientation_initial_range (N m)."""
+    e = scenario.controller.estimator
+    rng = np.random.default_rng([scenario.seed, 22])
+    force = rng.uniform(-e.initial_range, e.initial_range, min(m, 3))
+    if m <= 3:
+        return force
+    return np.concatenate((force, rng.uniform(-e.orientation_initial_range, e.orientation_initial_range, m - 3)))
+
+
+def tool_pose_W(plant, q, frame: str) -> np.ndarray:
+    """X_WT (3 x 4: [R_WT | p_WT]) of the tool frame at positions q."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    return plant.GetFrameByName(frame).CalcPoseInWorld(context).GetAsMatrix34()
 
 
 def tool_point_W(plant, q, frame: str) -> np.ndarray:
     """p_WT of the tool frame's origin at positions q."""
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, q)
-    return plant.GetFrameByName(frame).CalcPoseInWorld(context).translation().copy()
+    return tool_pose_W(plant, q, frame)[:, 3].copy()
 
 
 def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> VehicleControl:
@@ -87,9 +100,9 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
     the simulated plant's water.HydroBody list (true values); q0: the initial positions (the
     posture to hold and the trajectory's start)."""
     c = scenario.controller
+    if c.task not in TASK_DIMENSIONS:
+        raise ScenarioError(f"scenario key 'controller.task' = {c.task!r}: use one of {', '.join(TASK_DIMENSIONS)}")
     m = TASK_DIMENSIONS[c.task]
-    if m == 6:  # validate() refuses it too; this is for a scenario built in Python
-        raise ScenarioError("scenario key 'controller.task' = 'pose': not a closed loop yet (docs/control.md 10.2); use 'position'")
     for key in ("Kc", "Lambda", "Gamma"):
         if len(getattr(c, key)) != m:
             raise ScenarioError(f"scenario key 'controller.{key}' = {getattr(c, key)}: the {c.task} task has {m} axes")
@@ -101,7 +114,9 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
     frame = scenario.model.tool_frame
     if not frame:
         raise ScenarioError("scenario key 'model.tool_frame' = '': a controller needs the tool frame it moves")
-    task = EndEffectorTask(nominal.plant, frame, axes="xyz", pose=c.task == "pose")
+    # The pose task holds the tool's initial orientation R_WT(0): phi_W is measured from it.
+    R_WD = tool_pose_W(nominal.plant, q0, frame)[:, :3] if m == 6 else None
+    task = EndEffectorTask(nominal.plant, frame, axes="xyz", pose=m == 6, R_WD=R_WD)
     p = c.posture
     n_joints = nominal.nv - 6
     try:
@@ -120,6 +135,8 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
         trajectory = Trajectory3D(c.trajectory, initial_point_W=start, key="controller.trajectory")
     except ValueError as e:
         raise ScenarioError(str(e)) from None
+    if m == 6:
+        trajectory = HeldOrientation(trajectory)
 
     if c.implementation == "fused":
         fused = FusedGeneralController(law, c, c.period, model,

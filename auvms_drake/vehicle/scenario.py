@@ -295,11 +295,26 @@ class PostureConfig:
 
 
 @dc.dataclass
+class VehicleEstimatorConfig(DisturbanceEstimatorConfig):
+    """The disturbance estimator (the planar branch's keys) and, for the pose task's three
+    orientation axes, the initial estimate's range there: orientation_initial_range (N m;
+    initial_range is in N, for the force axes). The pose task needs s_coupling 0
+    (docs/control.md 10.3: with 1, Lambda^-1 carries the orientation feedback into every
+    axis's estimate and the loop diverges or errs by 0.2 rad; measured)."""
+
+    orientation_initial_range: float = 1e-4
+
+
+@dc.dataclass
 class VehicleControllerConfig:
     """The paper's three laws on the 3-D vehicle (issue 11; docs/control.md section 9).
 
-    task "position": the tool point p_WT (model.tool_frame), three axes [x, y, z] of W.
-    Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis, as the planar controller's.
+    task "position": the tool point p_WT (model.tool_frame), three axes [x, y, z] of W;
+    "pose": six axes [x, y, z, rx, ry, rz], the tool point and the tool frame's orientation
+    error from its initial orientation (an SO(3) rotation vector in W, rad), which it holds
+    (control/pose_reference.py; docs/control.md 10.3; scenario bluerov2_pose).
+    Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis (3 or 6 values), as the planar
+    controller's; on orientation axes in rad, N m (Gamma: N m s/rad, lpid: N m/rad).
     uncertainty: the nominal model holds `uncertainty` x the true inertias, added mass,
     damping and buoyancy (0.8: the paper's 20 %); uncertainty_factors overrides one
     category (control/nominal_plant.UNCERTAINTY_CATEGORIES). period: the control sample (s).
@@ -316,7 +331,7 @@ class VehicleControllerConfig:
     fuzzy: FuzzyPIDConfig = dc.field(default_factory=_fuzzy_3d)
     lpid: PIDGains = dc.field(default_factory=_lpid_3d)
     nlpid: PIDGains = dc.field(default_factory=_nlpid_3d)
-    estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
+    estimator: VehicleEstimatorConfig = dc.field(default_factory=VehicleEstimatorConfig)
     posture: PostureConfig = dc.field(default_factory=PostureConfig)
     trajectory: Trajectory3DConfig = dc.field(default_factory=Trajectory3DConfig)
     # "blocks": one LeafSystem per block (vehicle/closed_loop.py), drawn by name in the
@@ -360,5 +375,5 @@ class VehicleScenario:
 
 __all__ = [
     "KIND", "VehicleScenario", "ModelConfig", "WaterConfig", "Coefficients", "Cylinder", "Sphere", "Box",
-    "Ellipsoid", "ThrusterUnit", "VehicleControllerConfig", "PostureConfig", "ThrustersConfig", "WrenchDisturbance", "OpenLoopCommand3D", "InitialState3D",
+    "Ellipsoid", "ThrusterUnit", "VehicleControllerConfig", "VehicleEstimatorConfig", "PostureConfig", "ThrustersConfig", "WrenchDisturbance", "OpenLoopCommand3D", "InitialState3D",
 ]

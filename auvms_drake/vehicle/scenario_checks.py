@@ -21,11 +21,20 @@ SIZES = {
     "current.velocity_W": 3, "current.mean_W": 3, "current.stddev": 3, "current.max_deviation": 3,
     "disturbance.p_BoQ_B": 3, "disturbance.wrench": 6,
     "open_loop.wrench_B": 6,
-    # the controller's per-axis gains (the position task's three axes) and attitude gains
-    **{f"controller.{k}": 3 for k in ("Kc", "Lambda", "Gamma", "fuzzy.Ke", "fuzzy.Kd", "fuzzy.K1", "fuzzy.K2",
-                                      "nlpid.KP", "nlpid.KI", "nlpid.KD", "lpid.KP", "lpid.KI", "lpid.KD",
-                                      "posture.attitude_kp", "posture.attitude_kd", "posture.attitude_ki")},
+    # the vehicle attitude's gains in the null-space posture (roll, pitch, yaw)
+    **{f"controller.posture.{k}": 3 for k in ("attitude_kp", "attitude_kd", "attitude_ki")},
 }
+# The controller's per-task-axis gains: one value per axis of controller.task.
+TASK_AXIS_KEYS = tuple(f"controller.{k}" for k in ("Kc", "Lambda", "Gamma", "fuzzy.Ke", "fuzzy.Kd", "fuzzy.K1", "fuzzy.K2",
+                                                   "nlpid.KP", "nlpid.KI", "nlpid.KD", "lpid.KP", "lpid.KI", "lpid.KD"))
+TASK_AXES_OF = {"position": "x, y, z", "pose": "x, y, z, rx, ry, rz"}
+
+
+def sizes_for_task(task=None) -> dict:
+    """SIZES and the per-task-axis keys sized for controller.task `task` (None or not a
+    task: the position task's 3), for the scalar-to-list rule (scenario_io._broadcast)."""
+    m = len(TASK_AXES_OF.get(task, TASK_AXES_OF["position"]).split(", "))
+    return {**SIZES, **{key: m for key in TASK_AXIS_KEYS}}
 # Sizes of keys inside list entries (thrusters.units[i].p_BoT_B, water.bodies[i].p_BoC_B, ...).
 _ENTRY_SIZES = {
     "p_BoT_B": 3, "axis_B": 3, "p_BoBc_B": 3, "p_BoBr_B": 3, "p_BoC_B": 3, "size": 3,
@@ -39,7 +48,7 @@ _POSITIVE = (
 )
 _NONNEGATIVE = (
     "seed", "controller.Kc", "controller.Lambda", "controller.Gamma", "controller.fuzzy.", "controller.nlpid.", "controller.lpid.", "controller.posture.",
-    "controller.estimator.initial_range", "model.joint_effort_limits", "current.stddev", "current.max_deviation", "sensors.", "time_constant",
+    "controller.estimator.initial_range", "controller.estimator.orientation_initial_range", "model.joint_effort_limits", "current.stddev", "current.max_deviation", "sensors.", "time_constant",
     "volume", "quadratic_damping", "drag_coefficient", "axial_drag_coefficient", "drag_coefficients",
 )
 _MAY_BE_INFINITE = ("current.max_deviation", "montecarlo.")
@@ -48,7 +57,7 @@ _CHOICES = {
     "open_loop.thruster_command": ("wrench", "thrust"),
     "water.implementation": ("separate", "fused"),
     "controller.implementation": ("blocks", "fused"),
-    "controller.task": ("position",),  # the pose task exists as a model (control/task_kinematics.py), not yet as a study
+    "controller.task": tuple(TASK_AXES_OF),
 }
 
 
@@ -92,6 +101,16 @@ def validate_vehicle_scenario(scenario: VehicleScenario) -> None:
         value = getattr(getattr(scenario, branch), name)
         if value not in allowed:
             raise ScenarioError(f"scenario key '{key}' = {value!r}: use one of {', '.join(allowed)}")
+    task = scenario.controller.task
+    axes = TASK_AXES_OF[task]
+    m = len(axes.split(", "))
+    hint = " (scenario bluerov2_pose lists them)" if task == "pose" else ""
+    for key in TASK_AXIS_KEYS:
+        node = scenario
+        for part in key.split("."):
+            node = getattr(node, part)
+        if len(node) != m:
+            raise ScenarioError(f"scenario key '{key}' = {node}: the {task} task has {m} axes ({axes}): give one value per axis{hint}")
     if scenario.simulator.integration_scheme not in _SCHEMES:
         raise ScenarioError(
             f"scenario key 'simulator.integration_scheme' = '{scenario.simulator.integration_scheme}': "

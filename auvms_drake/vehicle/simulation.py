@@ -35,6 +35,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, Saturation, ZeroOrderHold
 
+from auvms_drake.control.posture import rotation_vector
 from auvms_drake.scenario_io import ScenarioError
 from auvms_drake.report.outputs import FEEDBACK_UNITS
 from auvms_drake.studies.ranking import TASK_AXES
@@ -485,7 +486,9 @@ def vehicle_timeseries(sim: VehicleSimulation) -> dict:
     q, v = state[:, :nq], state[:, nq:]
     series = {"t": t[:n], "q": q, "v": v}
     series["q_measured"], series["v_measured"] = data.pop("q_measured"), data.pop("v_measured")
-    series.update(_vehicle_motion(plant, layout, sim.scenario.model.vehicle_body, q, v))
+    motion = _vehicle_motion(plant, layout, sim.scenario.model.vehicle_body, q, v)
+    R_WT = motion.pop("R_WT", None)
+    series.update(motion)
     series.update(data)
     if "saturation_scale" in series:
         series["saturation_scale"] = series["saturation_scale"][:, 0]
@@ -496,6 +499,10 @@ def vehicle_timeseries(sim: VehicleSimulation) -> dict:
         diag = series.pop("diagnostics")
         series["tau_ct"], series["feedback"], series["tau_dis_hat"] = diag[:, :m], diag[:, m:2 * m], diag[:, 2 * m:]
         series["ee"] = series["p_WT"][:, :m]
+        if m == 6:  # the pose task: [p_WT; phi_W], phi_W measured from the held R_WD as the task does
+            R_WD = sim.control.model.task.R_WD
+            phi = np.array([R_WD @ rotation_vector(R_WD.T @ R) for R in R_WT])
+            series["ee"] = np.hstack((series["p_WT"], phi))
         series["ee_desired"] = sim.control.trajectory.sample(series["t"])[0]
         series["controller_name"] = np.array(sim.control.law)
     series.update(
@@ -518,6 +525,7 @@ def _vehicle_motion(plant, layout, vehicle_body, q, v):
     world = plant.world_frame()
     rows = len(q)
     p_WBo, rpy, nu_B, p_WT = np.empty((rows, 3)), np.empty((rows, 3)), np.empty((rows, 6)), np.empty((rows, 3))
+    R_WT = np.empty((rows, 3, 3))
     for k in range(rows):
         plant.SetPositions(context, q[k])
         X_WB = plant.EvalBodyPoseInWorld(context, body)
@@ -527,10 +535,11 @@ def _vehicle_motion(plant, layout, vehicle_body, q, v):
         w_WB, v_WBo = v[k, layout.vehicle_v][:3], v[k, layout.vehicle_v][3:]
         nu_B[k, :3], nu_B[k, 3:] = R_BW @ v_WBo, R_BW @ w_WB
         if tool is not None:
-            p_WT[k] = tool.CalcPoseInWorld(context).translation()
+            X_WT = tool.CalcPoseInWorld(context).GetAsMatrix34()
+            p_WT[k], R_WT[k] = X_WT[:, 3], X_WT[:, :3]
     out = {"p_WBo": p_WBo, "rpy_WB": rpy, "nu_B": nu_B}
     if tool is not None:
-        out["p_WT"] = p_WT
+        out["p_WT"], out["R_WT"] = p_WT, R_WT
     return out
 
 
@@ -552,6 +561,17 @@ _TASK_COLUMNS = {"ee_desired": ("tool_desired_{}", "m"), "tau_ct": ("task_force_
                  "feedback": ("feedback_{}", None), "tau_dis_hat": ("disturbance_estimate_{}", "N")}
 
 
+# A rotational task axis (the pose task's rx, ry, rz) has the rotational unit of a
+# translational one: an orientation error in rad, a task force in N m.
+_ROTATIONAL_UNITS = {"m": "rad", "m_per_s": "rad_per_s", "m_per_s2": "rad_per_s2", "N": "Nm"}
+
+
+def task_axis_columns(stem: str, unit: str, m: int) -> list:
+    """Column names stem.format(axis) + unit for m task axes (x, y, z, then rx, ry, rz in
+    their rotational units)."""
+    return [f"{stem.format(a)}_{unit if k < 3 else _ROTATIONAL_UNITS[unit]}" for k, a in enumerate(TASK_AXES[:m])]
+
+
 def series_columns(series: dict) -> dict:
     """{channel: [column names]} for every time series of `series` (names from the series'
     own name arrays, so the columns match the plant that made it)."""
@@ -570,7 +590,7 @@ def series_columns(series: dict) -> dict:
         if name in series:
             if name == "feedback":  # S has the unit of what it stands for in each law
                 unit = FEEDBACK_UNITS[str(series["controller_name"])]
-            columns[name] = [f"{stem.format(a)}_{unit}" for a in TASK_AXES[: series[name].shape[1]]]
+            columns[name] = task_axis_columns(stem, unit, series[name].shape[1])
     columns["wrench_command_B"] = [f"wrench_command_{a}" for a in ("X_N", "Y_N", "Z_N", "K_Nm", "M_Nm", "N_Nm")]
     return {name: columns[name] for name in SERIES_ORDER if name in series}
 

@@ -1,0 +1,177 @@
+"""The 6-axis pose task on the 3-D BlueROV2 Heavy + arm (issue 11, item 1's option): the tool
+point follows the study's path while the tool frame holds its initial orientation.
+
+The task's model terms are tested in test_general_task_model.py (Lambda mu'' + eta = F for
+the pose task, its null-space posture); here: its reference, its logged orientation error
+against Drake's own axis-angle, the estimator's rate on the real 6-axis Lambda, the closed
+loop under ideal conditions, and the scenario and CLI.
+"""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from pydrake.math import RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator
+
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
+from auvms_drake.control.pose_reference import HeldOrientation
+from auvms_drake.control.trajectory3d import Trajectory3D, Trajectory3DConfig
+from auvms_drake.run_3d import simulate_vehicle_run
+from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.vehicle.closed_loop import initial_estimate
+from auvms_drake.vehicle.simulation import build_vehicle_simulation, scenario_plant
+
+LAWS = ("proposed", "nl-pid", "l-pid")
+
+
+def auvms(*args):
+    return subprocess.run([sys.executable, "-m", "auvms_drake.cli", *args], capture_output=True, text=True)
+
+
+def test_held_orientation_is_the_point_path_with_zero_rotation():
+    path = Trajectory3D(Trajectory3DConfig(), initial_point_W=[0.1, -0.2, -0.4])
+    pose = HeldOrientation(path)
+    assert pose.dimension == 6
+    for t in (0.0, 3.7, 17.2, 33.0, 59.9, 70.0):
+        p, dp, ddp = path(t)
+        mu, dmu, ddmu = pose(t)
+        np.testing.assert_array_equal(mu, np.r_[p, 0.0, 0.0, 0.0])
+        np.testing.assert_array_equal(dmu, np.r_[dp, 0.0, 0.0, 0.0])
+        np.testing.assert_array_equal(ddmu, np.r_[ddp, 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="3 axes"):
+        HeldOrientation(Trajectory3D(Trajectory3DConfig(segments=[]), initial_point_W=[0.0, 0.0]))
+
+
+def test_pose_initial_estimate_keeps_the_force_axes_draw_and_scales_the_moments():
+    pose = load_scenario("bluerov2_pose")
+    position = load_scenario("bluerov2_heavy_alpha")
+    a, b = initial_estimate(pose, 6), initial_estimate(position, 3)
+    np.testing.assert_array_equal(a[:3], b)  # the same seeded stream, force axes first
+    r = pose.controller.estimator.orientation_initial_range
+    assert 0.0 < np.abs(a[3:]).max() <= r and r < 1e-3
+
+
+def _model_at_start(scenario):
+    sim = build_vehicle_simulation(scenario, controller="proposed")
+    ctx = sim.plant.GetMyContextFromRoot(sim.simulator.get_context())
+    model = sim.control.model
+    terms = model.terms(sim.plant.GetPositions(ctx), sim.plant.GetVelocities(ctx), np.zeros(model.posture.size))
+    return sim, terms
+
+
+def test_pose_estimator_learns_a_constant_wrench_at_its_predicted_rate_on_the_real_task_inertia():
+    # The tuning rule of docs/control.md 10.3: with Gamma = [2, 2, 2, 0.002, 0.002, 0.002] every
+    # rate of Gamma Lambda^-1 at the start is within h x rate <= 0.5 (forward Euler is stable
+    # below 2; Gamma = 2 on the orientation axes would put the wrist roll at 322). Then, on
+    # the nominal task dynamics Lambda mu'' + eta = tau_ct + F, the estimate error is
+    # (I - h Gamma Lambda^-1)^k e0 at sample k, i.e. within O(h) of expm(-Gamma Lambda^-1 t).
+    scenario = load_scenario("bluerov2_pose")
+    h, gamma = scenario.controller.period, np.array(scenario.controller.Gamma)
+    _, terms = _model_at_start(scenario)
+    L, eta = terms.Lambda, terms.eta
+    A = np.diag(gamma) @ np.linalg.inv(L)
+    rates = np.linalg.eigvals(A)
+    assert np.all(np.abs(rates.imag) < 1e-9 * np.abs(rates).max()) and np.all(rates.real > 0)
+    assert h * rates.real.max() <= 0.5, rates.real
+    F = np.array([0.4, -0.3, 0.6, 0.01, -0.02, 0.005])  # N and N m at the tool
+    tau_ct = np.array([1.0, 0.5, -2.0, 0.02, 0.01, -0.01])
+    b = DiagramBuilder()
+    est = b.AddSystem(DisturbanceEstimator(scenario.controller.estimator, gamma, h, np.zeros(6)))
+    accel = b.AddSystem(ConstantVectorSource(np.linalg.solve(L, tau_ct + F - eta)))
+    mu_dot = b.AddSystem(Integrator(6))
+    b.Connect(accel.get_output_port(), mu_dot.get_input_port())
+    for name, value in {"tau_ct": tau_ct, "feedback": np.zeros(6), "task_inertia": L.ravel(), "task_bias": eta}.items():
+        b.Connect(b.AddSystem(ConstantVectorSource(np.asarray(value, dtype=float))).get_output_port(), est.GetInputPort(name))
+    b.Connect(mu_dot.get_output_port(), est.GetInputPort("mu_dot"))
+    sim = Simulator(b.Build())
+    sim.Initialize()
+    out, context = est.GetOutputPort("tau_dis_hat"), sim.get_context()
+    e0 = F.copy()
+    step = np.eye(6) - h * A
+    for k in (10, 100, 3000):
+        sim.AdvanceTo(k * h)
+        got = out.Eval(est.GetMyContextFromRoot(context))
+        np.testing.assert_allclose(F - got, np.linalg.matrix_power(step, k) @ e0, atol=1e-9)
+    # After 30 s it has learned the wrench (the slowest rate, ~0.09/s, leaves ~6 %).
+    assert np.linalg.norm(F - got) < 0.1 * np.linalg.norm(e0)
+
+
+def _orientation_error_by_drake(scenario, q):
+    """phi_W = R_WD angle-axis(R_WD' R_WT) with R_WD = R_WT(q(0)), by Drake's RotationMatrix."""
+    plant = scenario_plant(scenario)[0]
+    tool = plant.GetFrameByName(scenario.model.tool_frame)
+    ctx = plant.CreateDefaultContext()
+
+    def R_WT(qk):
+        plant.SetPositions(ctx, qk)
+        return tool.CalcPoseInWorld(ctx).rotation()
+
+    R_WD = R_WT(q[0])
+    out = []
+    for qk in q:
+        aa = (R_WD.inverse() @ R_WT(qk)).ToAngleAxis()
+        out.append(R_WD.matrix() @ (aa.angle() * aa.axis()))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("law", LAWS)
+def test_pose_task_under_ideal_conditions(law):
+    # bluerov2_pose_ideal (exact model, no noise, no disturbance, still water) over the path's
+    # first 25 s: a hold, the 0.6 m step, the level arc and the start of the helix.
+    scenario = apply_overrides(load_scenario("bluerov2_pose_ideal"), ["duration=25"])
+    _, series, metrics = simulate_vehicle_run(scenario, law)
+    after = metrics["tracking_after_5s"]
+    assert list(after) == ["x", "y", "z", "rx", "ry", "rz"]
+    # Every law: the paper's criterion on the tool point.
+    assert max(after[a]["max_error"] for a in "xyz") < 0.01, after
+    # The logged orientation is Drake's axis-angle from the initial tool orientation.
+    rows = slice(0, None, 250)
+    np.testing.assert_allclose(series["ee"][rows, 3:], _orientation_error_by_drake(scenario, series["q"][rows]), atol=1e-12)
+    np.testing.assert_array_equal(series["ee_desired"][:, 3:], 0.0)
+    # The tool point moved with the vehicle under it: 0.6 m in x.
+    assert np.ptp(series["ee"][:, 0]) > 0.55 and np.ptp(series["p_WBo"][:, 0]) > 0.4
+    if law != "l-pid":
+        # The model-based laws hold the orientation within 0.01 rad (measured 1.1 / 4.3 mrad),
+        # and the arm stays near its nominal posture (0.57 rad; 3 rad without the vehicle
+        # carrying the posture's tool-point motion: general_task.py).
+        assert max(after[a]["max_error"] for a in ("rx", "ry", "rz")) < 0.01, after
+        assert np.abs(series["q"][:, 7:] - series["q"][0, 7:]).max() < 1.0
+        assert np.abs(series["rpy_WB"]).max() < 0.05
+
+
+def test_cli_runs_the_pose_task_and_names_its_axes(tmp_path):
+    out = tmp_path / "run"
+    r = auvms("run", "--scenario", "bluerov2_pose", "--controller", "proposed", "--duration", "0.3",
+              "--no-recording", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "rx" in r.stdout and "mrad" in r.stdout
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert set(metrics["tracking"]) == {"x", "y", "z", "rx", "ry", "rz"}
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert {"tool_desired_x_m", "tool_desired_rx_rad", "task_force_rz_Nm", "feedback_ry_rad_per_s",
+            "disturbance_estimate_rx_Nm", "task_force_z_N"} <= set(header)
+
+
+def test_pose_task_with_position_gains_is_one_line_error(tmp_path):
+    r = auvms("run", "--scenario", "bluerov2_heavy_alpha", "--controller", "proposed", "--set", "controller.task=pose",
+              "--duration", "0.1", "--no-recording", "--out", str(tmp_path / "x"))
+    assert r.returncode == 2
+    assert "'controller.Kc' = [5.0, 5.0, 5.0]: the pose task has 6 axes" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
+    r = auvms("run", "--scenario", "bluerov2_heavy_alpha", "--set", "controller.task=wrench", "--duration", "0.1",
+              "--no-recording", "--out", str(tmp_path / "y"))
+    assert r.returncode == 2 and "'controller.task' = 'wrench': use one of position, pose" in r.stderr, r.stderr
+
+
+def test_one_number_fills_one_gain_per_axis_of_the_task():
+    from auvms_drake.studies.sweep import parse_param
+
+    pose, position = load_scenario("bluerov2_pose"), load_scenario("bluerov2_heavy_alpha")
+    assert apply_overrides(pose, ["controller.Kc=4"]).controller.Kc == [4.0] * 6
+    assert apply_overrides(position, ["controller.Kc=4"]).controller.Kc == [4.0] * 3
+    assert parse_param("controller.Gamma=1,3", pose)[1] == [[1.0] * 6, [3.0] * 6]
