@@ -24,11 +24,12 @@ auvms_drake.studies.batch.execute (what the CLI calls), with 1 and with 2 local 
 runs per minute, from pool start to the last record; with the controller implementation
 that `auvms montecarlo` uses by default (--mc-implementation, fused).
 
-Prints and saves JSON (default scripts/results/bench_bluerov2_closed_loop.json).
+Prints and saves JSON (default scripts/results/bench_bluerov2_closed_loop.json; with
+--scenario S other than the shipped one, ..._S.json).
 
     python scripts/bench_bluerov2_closed_loop.py [--repeat 3] [--duration 60] [--laws proposed,nl-pid,l-pid]
                                                  [--implementations blocks,fused] [--water separate,fused]
-                                                 [--mc-runs 2] [--mc-implementation fused] [--out FILE]
+                                                 [--mc-runs 2] [--mc-implementation fused] [--scenario S] [--out FILE]
 """
 
 import argparse
@@ -132,9 +133,13 @@ def main():
     ap.add_argument("--mc-runs", type=int, default=2, help="Monte Carlo draws (each run by every law); 0 skips it")
     ap.add_argument("--mc-implementation", default="fused", help="controller.implementation of the Monte Carlo runs")
     ap.add_argument("--count-duration", type=float, default=10.0, help="simulated seconds of the call-count run")
-    ap.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "bench_bluerov2_closed_loop.json"))
+    ap.add_argument("--scenario", default=SCENARIO, help="a vehicle3d scenario (bluerov2_pose: the 6-axis pose task)")
+    ap.add_argument("--out", default=None, help="default: scripts/results/bench_bluerov2_closed_loop[_<scenario>].json")
     args = ap.parse_args()
     laws = args.laws.split(",")
+    name = args.scenario
+    suffix = "" if name == SCENARIO else "_" + pathlib.Path(name).stem
+    out = args.out or str(pathlib.Path(__file__).parent / "results" / f"bench_bluerov2_closed_loop{suffix}.json")
 
     # closed_loop["<controller>/<water>"][law]. Interleaved: each repeat runs every
     # configuration and law once, so that a drift of the shared machine (measured: the same
@@ -142,7 +147,7 @@ def main():
     configs = {}
     for implementation in args.implementations.split(","):
         for water in args.water.split(","):
-            configs[f"{implementation}/{water}"] = apply_overrides(load_scenario(SCENARIO), [
+            configs[f"{implementation}/{water}"] = apply_overrides(load_scenario(name), [
                 f"duration={args.duration}", f"controller.implementation={implementation}",
                 f"water.implementation={water}"])
     repeats = {(key, law): [] for key in configs for law in laws}
@@ -163,14 +168,14 @@ def main():
 
     mc = None
     if args.mc_runs > 0:
-        mc_scenario = apply_overrides(load_scenario(SCENARIO), [f"controller.implementation={args.mc_implementation}"])
+        mc_scenario = apply_overrides(load_scenario(name), [f"controller.implementation={args.mc_implementation}"])
         mc = {"draws": args.mc_runs, "controllers": laws, "duration_s": mc_scenario.duration,
               "controller_implementation": args.mc_implementation,
               "results": [montecarlo_throughput(mc_scenario, laws, args.mc_runs, w) for w in (1, 2)]}
         mc["speedup_2_workers"] = round(mc["results"][1]["runs_per_minute"] / mc["results"][0]["runs_per_minute"], 2)
 
     save_and_print({
-        "benchmark": f"{SCENARIO}, {args.duration:g} s closed loop per law, every effect, no Meshcat; "
+        "benchmark": f"{name}, {args.duration:g} s closed loop per law, every effect, no Meshcat; "
                      "closed_loop keyed by '<controller.implementation>/<water.implementation>'",
         "target_realtime_factor": 10.0,
         "duration_s": args.duration,
@@ -178,7 +183,7 @@ def main():
         "montecarlo": mc,
         "call_count_duration_s": args.count_duration,
         "machine": machine_info(),
-    }, args.out)
+    }, out)
 
 
 if __name__ == "__main__":

@@ -146,9 +146,9 @@ def test_pose_task_under_ideal_conditions(law):
 
 def test_cli_runs_the_pose_task_and_names_its_axes(tmp_path):
     out = tmp_path / "run"
-    r = auvms("run", "--scenario", "bluerov2_pose", "--controller", "proposed", "--duration", "0.3",
-              "--no-recording", "--out", str(out))
+    r = auvms("run", "--scenario", "bluerov2_pose", "--controller", "proposed", "--duration", "0.3", "--out", str(out))
     assert r.returncode == 0, r.stderr
+    assert (out / "recording.html").stat().st_size > 0  # the desired path: the 6-axis reference's point
     assert "rx" in r.stdout and "mrad" in r.stdout
     metrics = json.loads((out / "metrics.json").read_text())
     assert set(metrics["tracking"]) == {"x", "y", "z", "rx", "ry", "rz"}

@@ -116,7 +116,8 @@ class Scene3D:
         if self.has_desired:
             from pydrake.geometry import Sphere
 
-            meshcat.SetLine(DESIRED_PATH_3D, np.asarray(series["ee_desired"], dtype=float).T, 6.0, _rgba(DESIRED_RGBA))
+            # The tool point's columns (a pose task adds its orientation error after them).
+            meshcat.SetLine(DESIRED_PATH_3D, np.asarray(series["ee_desired"][:, :3], dtype=float).T, 6.0, _rgba(DESIRED_RGBA))
             meshcat.SetObject(DESIRED_POINT_3D, Sphere(0.02), _rgba(DESIRED_POINT_RGBA))
         target = np.asarray(series["p_WBo"][0], dtype=float)
         meshcat.SetCameraPose(target + np.array(CAMERA_OFFSET), target)
@@ -138,7 +139,7 @@ class Scene3D:
         for path, f in zip(self.thrust_paths, thrust):
             keys.set(path, "scale", [1.0, 1.0, THRUST_M_PER_N * f], t)
         if desired is not None:
-            keys.set(DESIRED_POINT_3D, "position", [float(x) for x in desired], t)
+            keys.set(DESIRED_POINT_3D, "position", [float(x) for x in desired[:3]], t)
 
     def trace_piece(self, root, name, points, rgba):
         if len(points) >= 2:
