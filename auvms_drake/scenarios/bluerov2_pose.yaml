@@ -6,7 +6,8 @@
 # SO(3) rotation vector in W (rad); every per-axis gain lists six values. The position axes
 # take the position task's gains; the orientation axes' gains follow the rules of
 # docs/control.md 10.3 (Gamma 0.002 N m s/rad: every estimator rate within h x rate <= 0.5
-# at the start; L-PID k = 0.1 N m/rad, the largest stable value of its ladder). The
+# at the start; L-PID k = 0.05 N m/rad: its ladder's largest k whose double is still
+# stable, a 6 dB gain margin). The
 # estimator is the plain disturbance observer (s_coupling 0): eq. (22)'s S term through the
 # 6-axis Lambda^-1 makes the pose loop diverge (docs/control.md 10.3).
 #   auvms table2 --scenario bluerov2_pose
