@@ -115,8 +115,9 @@ def vehicle_table2(scenario, out, controllers=None) -> dict:
                 for name in controllers]
 
     units = "mm" if len(axes) <= 3 else "mm; rx, ry, rz: mrad"
+    l2_units = "mm s^0.5" if len(axes) <= 3 else "mm s^0.5; rx, ry, rz: mrad s^0.5"
     lines = [f"# Table 2 on a 3-D vehicle: task-space error ({units}), scenario '{scenario.name}', seed {scenario.seed}", "",
-             "ME = max |e|, RMS over the logged samples, L2 = sqrt(integral e^2 dt) (mm s^0.5), over the whole run.",
+             f"ME = max |e|, RMS over the logged samples, L2 = sqrt(integral e^2 dt) ({l2_units}), over the whole run.",
              "", header, rule, *rows(results)]
     if all(after.values()):
         lines += ["", "From t = 5 s on (the start-up transient excluded):", "", header, rule, *rows(after)]

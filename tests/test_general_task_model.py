@@ -292,7 +292,8 @@ def test_pose_task_posture_force_moves_the_vehicle_to_carry_the_tool_point(rov, 
         np.testing.assert_allclose(vdot, expected, atol=1e-8)
         np.testing.assert_allclose(J @ vdot, 0.0, atol=1e-8)  # the tool's pose feels nothing (Lambda: cond ~1e5)
         moved_joints.append(np.dot(vdot[6:], a[6:]) / np.dot(a[6:], a[6:]))
-    # The arm's correction survives the projection in part: without a_f it would nearly vanish.
+    # The arm's correction survives the projection in part (without a_f it reverses on
+    # average: ratios -2.2, -0.11, 0.73, -0.64 at these states, measured).
     assert np.mean(moved_joints) > 0.2, moved_joints
 
 

@@ -67,7 +67,7 @@ def _model_at_start(scenario):
 def test_pose_estimator_learns_a_constant_wrench_at_its_predicted_rate_on_the_real_task_inertia():
     # The tuning rule of docs/control.md 10.3: with Gamma = [2, 2, 2, 0.002, 0.002, 0.002] every
     # rate of Gamma Lambda^-1 at the start is within h x rate <= 0.5 (forward Euler is stable
-    # below 2; Gamma = 2 on the orientation axes would put the wrist roll at 322). Then, on
+    # below 2; Gamma = 2 on the orientation axes would put the wrist roll at ~400). Then, on
     # the nominal task dynamics Lambda mu'' + eta = tau_ct + F, the estimate error is
     # (I - h Gamma Lambda^-1)^k e0 at sample k, i.e. within O(h) of expm(-Gamma Lambda^-1 t).
     scenario = load_scenario("bluerov2_pose")
@@ -175,3 +175,50 @@ def test_one_number_fills_one_gain_per_axis_of_the_task():
     assert apply_overrides(pose, ["controller.Kc=4"]).controller.Kc == [4.0] * 6
     assert apply_overrides(position, ["controller.Kc=4"]).controller.Kc == [4.0] * 3
     assert parse_param("controller.Gamma=1,3", pose)[1] == [[1.0] * 6, [3.0] * 6]
+
+
+def test_a_pose_scenario_file_fills_six_gains_from_one_number(tmp_path):
+    path = tmp_path / "pose.yaml"
+    path.write_text("kind: vehicle3d\ncontroller:\n  task: pose\n  Kc: 4\n  Lambda: 2\n  Gamma: [2, 2, 2, 0.002, 0.002, 0.002]\n"
+                    "  fuzzy: {Ke: 10, Kd: 3, K1: 0.3, K2: 0.9}\n  nlpid: {KP: 3, KI: 4, KD: 1}\n  lpid: {KP: 1, KI: 1, KD: 0.1}\n")
+    c = load_scenario(str(path)).controller
+    assert c.Kc == [4.0] * 6 and c.Lambda == [2.0] * 6 and c.fuzzy.Kd == [3.0] * 6 and c.lpid.KD == [0.1] * 6
+
+
+@pytest.mark.parametrize("value", ["[1]", "{a: 1}"])
+def test_a_task_that_is_not_a_name_is_one_line_error(tmp_path, value):
+    r = auvms("run", "--scenario", "bluerov2_pose", "--set", f"controller.task={value}", "--duration", "0.1",
+              "--no-recording", "--out", str(tmp_path / "x"))
+    assert r.returncode == 2 and "scenario key 'controller.task'" in r.stderr and "expected str" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_batch_norms_keep_metres_and_radians_apart():
+    from auvms_drake.studies.batch import ORIENTATION, error_norm_metrics
+
+    t = np.linspace(0.0, 2.0, 201)
+    desired = np.zeros((t.size, 6))
+    actual = np.tile([0.3, 0.0, -0.4, 0.02, 0.0, 0.0], (t.size, 1))  # 0.5 m and 0.02 rad off
+    series = {"t": t, "ee_desired": desired, "ee": actual}
+    point, orientation = error_norm_metrics(series), error_norm_metrics(series, columns=ORIENTATION)
+    assert point["max_error"] == pytest.approx(0.5) and point["rms"] == pytest.approx(0.5)
+    assert point["l2"] == pytest.approx(0.5 * np.sqrt(2.0))
+    assert orientation["rms"] == pytest.approx(0.02)
+    planar = {"t": t, "ee_desired": desired[:, :2], "ee": actual[:, :2]}
+    assert error_norm_metrics(planar)["max_error"] == pytest.approx(0.3)
+
+
+def test_table2_and_montecarlo_on_the_pose_task_print_mrad_and_an_orientation_norm(tmp_path):
+    r = auvms("table2", "--scenario", "bluerov2_pose", "--duration", "0.3", "--out", str(tmp_path / "t2"))
+    assert r.returncode == 0, r.stderr
+    assert "rx: ME" in r.stdout and "mrad" in r.stdout
+    md = (tmp_path / "t2" / "table2.md").read_text()
+    assert "(mm; rx, ry, rz: mrad)" in md and "rz ME" in md
+    assert (tmp_path / "t2" / "table2.csv").read_text().splitlines()[0].endswith("whole_run_m_or_rad,after_5s_m_or_rad")
+    r = auvms("montecarlo", "--scenario", "bluerov2_pose", "--runs", "1", "--controllers", "proposed", "--duration", "0.3",
+              "--out", str(tmp_path / "mc"))
+    assert r.returncode == 0, r.stderr
+    md = (tmp_path / "mc" / "montecarlo.md").read_text()
+    assert "mm (rx, ry, rz, ‖φ‖: mrad)" in md and "| ‖φ‖ RMS |" in md
+    rows = [line.split(" |")[0] for line in md.splitlines() if line.startswith("| ")]
+    assert rows.index("| x ME") < rows.index("| rx ME")  # the task's order, not JSON's sorted one

@@ -61,11 +61,18 @@ class RunSpec:
         return {"run_id": self.run_id, "controller": self.controller, "labels": self.labels, "scenario_sha": digest}
 
 
-def error_norm_metrics(series, after: float = 0.0) -> dict:
-    """max, RMS and L2 of ||e|| = ||mu_d - mu|| (the quantity of the paper's Figs. 9, 14-16)."""
+# ||e|| is the tool point's error (the task's first three columns at most: planar x, y; 3-D
+# x, y, z); a pose task's orientation error (columns 3-5, rad) gets its own norm, ||phi||:
+# one norm over metres and radians would mean nothing.
+POINT, ORIENTATION = slice(0, 3), slice(3, 6)
+
+
+def error_norm_metrics(series, after: float = 0.0, columns=POINT) -> dict:
+    """max, RMS and L2 of ||e|| = ||mu_d - mu|| over the task's `columns` (the tool point's
+    by default: the quantity of the paper's Figs. 9, 14-16)."""
     keep = series["t"] >= after
     t = series["t"][keep]
-    e = np.linalg.norm(series["ee_desired"][keep] - series["ee"][keep], axis=1)
+    e = np.linalg.norm(series["ee_desired"][keep, columns] - series["ee"][keep, columns], axis=1)
     return {"max_error": float(e.max()), "rms": float(np.sqrt(np.mean(e * e))), "l2": float(np.sqrt(np.trapezoid(e * e, t)))}
 
 
@@ -92,8 +99,12 @@ def run_one(spec: RunSpec) -> dict:
             summary["tracking_after_5s"] = metrics.get("tracking_after_5s")
             summary["norm"] = error_norm_metrics(series)
             summary["norm_after_5s"] = error_norm_metrics(series, 5.0) if series["t"][-1] >= 5.0 else None
+            if series["ee"].shape[1] > 3:  # the pose task
+                summary["orientation_norm"] = error_norm_metrics(series, columns=ORIENTATION)
+                summary["orientation_norm_after_5s"] = (error_norm_metrics(series, 5.0, ORIENTATION)
+                                                        if series["t"][-1] >= 5.0 else None)
             t = series["t"][::SERIES_DECIMATION]
-            e = np.linalg.norm(series["ee_desired"] - series["ee"], axis=1)[::SERIES_DECIMATION]
+            e = np.linalg.norm(series["ee_desired"][:, POINT] - series["ee"][:, POINT], axis=1)[::SERIES_DECIMATION]
             record["_series"] = {"t": t, "error_norm": e}
         record.update(status="ok", metrics=summary)
     except SimulationDiverged as e:

@@ -30,29 +30,39 @@ from auvms_drake.report.outputs import write_atomically
 from auvms_drake.scenario import MonteCarloConfig, Scenario
 from auvms_drake.scenario_io import ScenarioError, dump_scenario, scenario_kind, validate
 from auvms_drake.studies.statistics import moving_rms, paired, summarize
+from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
 
 STREAM = 7
 # (label, metrics group, axis or None, metric): what the summary reports.
 def metrics_for(axes=("x", "y")) -> tuple:
-    """The summary's rows for a task with these axes (planar x, y; 3-D x, y, z)."""
+    """The summary's rows for a task with these axes (planar x, y; 3-D x, y, z; the pose
+    task adds rx, ry, rz and the orientation error's norm ‖φ‖, in rad)."""
     rows = tuple((f"{a} {name}", "tracking", a, key) for a in axes for name, key in (("ME", "max_error"), ("RMS", "rms"), ("L2", "l2")))
-    return rows + (
+    rows += (
         ("‖e‖ RMS", "norm", None, "rms"),
         ("‖e‖ max, t>=5s", "norm_after_5s", None, "max_error"),
         ("‖e‖ RMS, t>=5s", "norm_after_5s", None, "rms"),
     )
+    if "rx" in axes:
+        rows += (
+            ("‖φ‖ RMS", "orientation_norm", None, "rms"),
+            ("‖φ‖ max, t>=5s", "orientation_norm_after_5s", None, "max_error"),
+            ("‖φ‖ RMS, t>=5s", "orientation_norm_after_5s", None, "rms"),
+        )
+    return rows
 
 
 METRICS = metrics_for()
 
 
 def _axes_of(records) -> tuple:
-    """The task axes the records hold (those of the first finished run)."""
+    """The task axes the records hold (those of the first finished run), in the task's
+    order (x, y, z, rx, ry, rz: a record read back from JSON may hold them sorted)."""
     for r in records:
         tracking = (r.get("metrics") or {}).get("tracking")
         if tracking:
-            return tuple(tracking)
+            return tuple(sorted(tracking, key=lambda a: TASK_AXES.index(a) if a in TASK_AXES else len(TASK_AXES)))
     return ("x", "y")
 
 
@@ -249,12 +259,13 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
         stats["sensitivity"] = {"metric": SENSITIVITY_METRIC[0], "spearman_rho": sensitivity(records, scenario)}
     written = [write_atomically(out / "montecarlo.json", lambda f: json.dump(stats, f, indent=1))]
     per_controller = {c: s["metrics"] for c, s in stats["controllers"].items()}
+    units = "mm (rx, ry, rz, ‖φ‖: mrad)" if "rx" in _axes_of(records) else "mm"
     lines = [
         f"# Monte Carlo: {stats['draws']} random conditions x {len(per_controller)} controllers",
         "",
         "Runs finished: " + ", ".join(f"{c} {s['ok']}" for c, s in stats["controllers"].items()) + ".",
         "",
-        "Task-space error in mm, median [quartiles 25 %, 75 %]:",
+        f"Task-space error in {units}, median [quartiles 25 %, 75 %] (‖e‖: the tool point's error norm):",
         "",
         *_table(per_controller, _quartiles),
         "",
@@ -273,7 +284,7 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
             lines.append(f"- draw {draw_index}: current {r['current_speed']:.3f} m/s towards {r['current_direction_deg']:.0f} deg, "
                          f"disturbance x {r['disturbance_scale']:.2f}; saturated: {', '.join(shares)} of the time")
     if stats["paired"]:
-        lines += ["", "Paired differences A - B over the same draws, mm (negative: A has less error): median [quartiles], "
+        lines += ["", f"Paired differences A - B over the same draws, {units} (negative: A has less error): median [quartiles], "
                   "and the share of draws in which A has less error:", ""]
         lines += _table(stats["paired"], lambda p: f"{_quartiles(p)}; A wins {100 * p.get('fraction_a_lower', math.nan):.0f} %")
         lines += ["", "The same as mean ± std [95 % confidence interval]:", ""]

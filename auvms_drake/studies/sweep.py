@@ -169,7 +169,7 @@ def write_summary(records, out, params_keys) -> list[pathlib.Path]:
     written = [write_atomically(out / "sweep.csv", csv_text)]
     written.append(write_atomically(out / "sweep.json", lambda f: json.dump(rows, f, indent=1, default=str)))
     lines = [
-        "# Sweep: norm of the task-space error ‖mu_d - mu‖ (m)",
+        "# Sweep: norm of the task-space error ‖mu_d - mu‖ (m; a pose task: of its tool point)",
         "",
         "RMS and max over the whole run and from t = 5 s on; `status` other than ok names the failure.",
         "",

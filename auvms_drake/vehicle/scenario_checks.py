@@ -33,7 +33,7 @@ TASK_AXES_OF = {"position": "x, y, z", "pose": "x, y, z, rx, ry, rz"}
 def sizes_for_task(task=None) -> dict:
     """SIZES and the per-task-axis keys sized for controller.task `task` (None or not a
     task: the position task's 3), for the scalar-to-list rule (scenario_io._broadcast)."""
-    m = len(TASK_AXES_OF.get(task, TASK_AXES_OF["position"]).split(", "))
+    m = len(TASK_AXES_OF.get(task if isinstance(task, str) else "position", TASK_AXES_OF["position"]).split(", "))
     return {**SIZES, **{key: m for key in TASK_AXIS_KEYS}}
 # Sizes of keys inside list entries (thrusters.units[i].p_BoT_B, water.bodies[i].p_BoC_B, ...).
 _ENTRY_SIZES = {
