@@ -211,8 +211,6 @@ def _load_text(text: str, defaults, source: str):
     schema = type(defaults)
     given = data.get("controller")
     task = given.get("task") if isinstance(given, dict) and "task" in given else getattr(getattr(defaults, "controller", None), "task", None)
-    if not isinstance(task, str):
-        task = None  # not a task name: the type check below names the key
     _check_keys_and_types(schema, data, sizes=_sizes_for(schema, task))  # broadcasts scalars given to lists, in place
     if data != as_given:
         text = yaml_dump(data)  # union tags survive as _tag (yaml_load_data / yaml_dump)

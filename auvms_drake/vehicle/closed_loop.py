@@ -41,8 +41,9 @@ from auvms_drake.control.task_kinematics import EndEffectorTask
 from auvms_drake.control.trajectory3d import Trajectory3D
 from auvms_drake.control.trajectory_source import DesiredTrajectory
 from auvms_drake.scenario_io import ScenarioError
+from auvms_drake.vehicle.scenario import TASK_AXES
 
-TASK_DIMENSIONS = {"position": 3, "pose": 6}
+TASK_DIMENSIONS = {task: len(axes) for task, axes in TASK_AXES.items()}
 
 
 @dc.dataclass

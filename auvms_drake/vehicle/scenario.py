@@ -294,6 +294,10 @@ class PostureConfig:
     integral_limit: float = 1.0
 
 
+# The task axes of each controller.task, in order (docs/control.md 10.2, 10.3).
+TASK_AXES = {"position": ("x", "y", "z"), "pose": ("x", "y", "z", "rx", "ry", "rz")}
+
+
 @dc.dataclass
 class VehicleEstimatorConfig(DisturbanceEstimatorConfig):
     """The disturbance estimator (the planar branch's keys) and, for the pose task's three

@@ -13,7 +13,7 @@ import math
 import re
 
 from auvms_drake.scenario_io import _SCHEMES, ScenarioError, _leaves, _validate_montecarlo
-from auvms_drake.vehicle.scenario import KIND, Coefficients, VehicleScenario
+from auvms_drake.vehicle.scenario import KIND, TASK_AXES, Coefficients, VehicleScenario
 
 # Fixed sizes of list-valued keys (a single number given to one fills it: docs/cli.md).
 SIZES = {
@@ -27,14 +27,15 @@ SIZES = {
 # The controller's per-task-axis gains: one value per axis of controller.task.
 TASK_AXIS_KEYS = tuple(f"controller.{k}" for k in ("Kc", "Lambda", "Gamma", "fuzzy.Ke", "fuzzy.Kd", "fuzzy.K1", "fuzzy.K2",
                                                    "nlpid.KP", "nlpid.KI", "nlpid.KD", "lpid.KP", "lpid.KI", "lpid.KD"))
-TASK_AXES_OF = {"position": "x, y, z", "pose": "x, y, z, rx, ry, rz"}
 
 
 def sizes_for_task(task=None) -> dict:
     """SIZES and the per-task-axis keys sized for controller.task `task` (None or not a
-    task: the position task's 3), for the scalar-to-list rule (scenario_io._broadcast)."""
-    m = len(TASK_AXES_OF.get(task if isinstance(task, str) else "position", TASK_AXES_OF["position"]).split(", "))
+    task name: the position task's 3), for the scalar-to-list rule (scenario_io._broadcast)."""
+    m = len(TASK_AXES.get(task if isinstance(task, str) else "position", TASK_AXES["position"]))
     return {**SIZES, **{key: m for key in TASK_AXIS_KEYS}}
+
+
 # Sizes of keys inside list entries (thrusters.units[i].p_BoT_B, water.bodies[i].p_BoC_B, ...).
 _ENTRY_SIZES = {
     "p_BoT_B": 3, "axis_B": 3, "p_BoBc_B": 3, "p_BoBr_B": 3, "p_BoC_B": 3, "size": 3,
@@ -57,7 +58,7 @@ _CHOICES = {
     "open_loop.thruster_command": ("wrench", "thrust"),
     "water.implementation": ("separate", "fused"),
     "controller.implementation": ("blocks", "fused"),
-    "controller.task": tuple(TASK_AXES_OF),
+    "controller.task": tuple(TASK_AXES),
 }
 
 
@@ -102,8 +103,8 @@ def validate_vehicle_scenario(scenario: VehicleScenario) -> None:
         if value not in allowed:
             raise ScenarioError(f"scenario key '{key}' = {value!r}: use one of {', '.join(allowed)}")
     task = scenario.controller.task
-    axes = TASK_AXES_OF[task]
-    m = len(axes.split(", "))
+    axes = ", ".join(TASK_AXES[task])
+    m = len(TASK_AXES[task])
     hint = " (scenario bluerov2_pose lists them)" if task == "pose" else ""
     for key in TASK_AXIS_KEYS:
         node = scenario
