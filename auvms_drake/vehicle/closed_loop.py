@@ -115,8 +115,10 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
     frame = scenario.model.tool_frame
     if not frame:
         raise ScenarioError("scenario key 'model.tool_frame' = '': a controller needs the tool frame it moves")
-    # The pose task holds the tool's initial orientation R_WT(0): phi_W is measured from it.
-    R_WD = tool_pose_W(nominal.plant, q0, frame)[:, :3] if m == 6 else None
+    # The path starts at the tool's initial point p_WT(0); the pose task holds its initial
+    # orientation R_WT(0) (phi_W is measured from it).
+    X_WT0 = tool_pose_W(nominal.plant, q0, frame)
+    R_WD = X_WT0[:, :3] if m == 6 else None
     task = EndEffectorTask(nominal.plant, frame, axes="xyz", pose=m == 6, R_WD=R_WD)
     p = c.posture
     n_joints = nominal.nv - 6
@@ -131,7 +133,7 @@ def make_vehicle_controller(scenario, law: str, add_model, bodies, q0) -> Vehicl
     except ValueError as e:
         raise ScenarioError(f"scenario key 'controller.posture': {e}") from None
     model = GeneralTaskModel(nominal, task, posture)
-    start = tool_point_W(nominal.plant, q0, frame)
+    start = X_WT0[:, 3].copy()
     try:
         trajectory = Trajectory3D(c.trajectory, initial_point_W=start, key="controller.trajectory")
     except ValueError as e:
