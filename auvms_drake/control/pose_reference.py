@@ -15,12 +15,12 @@ tool back to D. `floats(t)` gives the 18 floats DesiredTrajectory outputs.
 
 from __future__ import annotations
 
-import numpy as np
+from auvms_drake.control.path_samples import SampledPath
 
 _ZERO3 = [0.0, 0.0, 0.0]
 
 
-class HeldOrientation:
+class HeldOrientation(SampledPath):
     """[p_d, 0, p_d', 0, p_d'', 0] of a 3-axis path `path` (module docstring); dimension 6."""
 
     dimension = 6
@@ -38,14 +38,6 @@ class HeldOrientation:
         d = self.path.floats(t)
         return d[0:3] + _ZERO3 + d[3:6] + _ZERO3 + d[6:9] + _ZERO3
 
-    def __call__(self, t: float):
-        d = self.floats(t)
-        return np.array(d[0:6]), np.array(d[6:12]), np.array(d[12:18])
-
-    def sample(self, times):
-        """Arrays (N x 6) of mu_d, mu_d', mu_d'' at the given times."""
-        out = [self(float(t)) for t in times]
-        return tuple(np.array([o[k] for o in out]) for k in range(3))
 
 
 __all__ = ["HeldOrientation"]

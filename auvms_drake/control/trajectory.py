@@ -26,6 +26,8 @@ import typing
 
 import numpy as np
 
+from auvms_drake.control.path_samples import SampledPath
+
 
 @dc.dataclass
 class Hold:
@@ -188,7 +190,7 @@ class _Piece:
         return x0, y0, 0.0, 0.0, 0.0, 0.0
 
 
-class Trajectory:
+class Trajectory(SampledPath):
     """mu_d(t), mu_d'(t), mu_d''(t) of a TrajectoryConfig; holds the last point after the end."""
 
     dimension = 2  # task axes [x, y]: DesiredTrajectory's mu_desired has 3 x 2 entries
@@ -214,15 +216,6 @@ class Trajectory:
         i = max(bisect.bisect_right(self.starts, t) - 1, 0)
         return self.pieces[i].evaluate(t)
 
-    def __call__(self, t: float):
-        """(position, velocity, acceleration), each a 2-vector, at time t (s)."""
-        d = self.floats(t)
-        return np.array(d[0:2]), np.array(d[2:4]), np.array(d[4:6])
-
-    def sample(self, times):
-        """Arrays (N x 2) of position, velocity and acceleration at the given times."""
-        out = [self(float(t)) for t in times]
-        return tuple(np.array([o[k] for o in out]) for k in range(3))
 
 
 def paper_formula(t: float):

@@ -41,6 +41,8 @@ import typing
 
 import numpy as np
 
+from auvms_drake.control.path_samples import SampledPath
+
 KINDS = ("hold", "step", "arc")
 TIME_LAWS = ("quintic", "cubic", "linear")
 
@@ -220,7 +222,7 @@ class _Piece:
         return list(self.start) + [0.0] * (2 * m)
 
 
-class Trajectory3D:
+class Trajectory3D(SampledPath):
     """mu_d(t), mu_d'(t), mu_d''(t) of a Trajectory3DConfig; holds the last point after the
     end (and the start point before 0). `dimension` axes; `floats(t)` gives the 3m floats
     [p, p', p''] that DesiredTrajectory outputs.
@@ -264,16 +266,6 @@ class Trajectory3D:
             return list(self._rest_end)
         return self.pieces[bisect.bisect_right(self.starts, t) - 1].evaluate(t)
 
-    def __call__(self, t: float):
-        """(position, velocity, acceleration), each an m-vector, at time t (s)."""
-        d = self.floats(t)
-        m = self.dimension
-        return np.array(d[0:m]), np.array(d[m:2 * m]), np.array(d[2 * m:3 * m])
-
-    def sample(self, times):
-        """Arrays (N x m) of position, velocity and acceleration at the given times."""
-        out = [self(float(t)) for t in times]
-        return tuple(np.array([o[k] for o in out]) for k in range(3))
 
 
 __all__ = [
