@@ -220,6 +220,18 @@ def test_3d_task_dynamics_hold_for_any_null_space_force(rov, rng, pose):
             np.testing.assert_allclose(out["mu"][3:], R_WD @ (aa.angle() * aa.axis()), atol=1e-9)
 
 
+def _motion_without_task_demand(block, nominal, q, v, integral, m):
+    """(J, Minv_Jt, Lambda, vdot): the nominal model's acceleration under tau = J' F + N' tau_0
+    with F = Lambda J M^-1 h, the task force that demands no task acceleration."""
+    out, _ = _block_outputs(block, q, v, integral)
+    J, tau_null = out["jacobian"].reshape(m, nominal.nv), out["null_space_force"]
+    M, h = nominal.dynamics(q, v)
+    Minv_Jt = np.linalg.solve(M, J.T)
+    Lambda = np.linalg.inv(J @ Minv_Jt)
+    F = Lambda @ J @ np.linalg.solve(M, h)
+    return J, Minv_Jt, Lambda, np.linalg.solve(M, J.T @ F + tau_null - h)
+
+
 def test_3d_point_task_posture_force_produces_the_posture_pid_acceleration(rov, rng):
     """With F = Lambda J M^-1 h (no task acceleration demand), tau = J' F + N' tau_0 moves the
     nominal model with exactly a_0: the PID on the vehicle's attitude (rotation vector of
@@ -237,12 +249,7 @@ def test_3d_point_task_posture_force_produces_the_posture_pid_acceleration(rov, 
     for _ in range(4):
         q, v = _random_state(rng, q_nominal, spread=0.3)
         integral = rng.uniform(-0.5, 0.5, 7)
-        out, _ = _block_outputs(block, q, v, integral)
-        J, tau_null = out["jacobian"].reshape(3, 10), out["null_space_force"]
-        M, h = nominal.dynamics(q, v)
-        Lambda = np.linalg.inv(J @ np.linalg.solve(M, J.T))
-        F = Lambda @ J @ np.linalg.solve(M, h)
-        vdot = np.linalg.solve(M, J.T @ F + tau_null - h)
+        J, _, _, vdot = _motion_without_task_demand(block, nominal, q, v, integral, 3)
         ctx = nominal.plant.CreateDefaultContext()
         nominal.plant.SetPositions(ctx, q)
         R_WB = nominal.plant.GetBodyByName("bluerov2").EvalPoseInWorld(ctx).rotation().matrix()
@@ -274,13 +281,7 @@ def test_pose_task_posture_force_moves_the_vehicle_to_carry_the_tool_point(rov, 
     for _ in range(4):
         q, v = _random_state(rng, q_nominal, spread=0.3)
         integral = rng.uniform(-0.5, 0.5, 7)
-        out, _ = _block_outputs(block, q, v, integral)
-        J, tau_null = out["jacobian"].reshape(6, 10), out["null_space_force"]
-        M, h = nominal.dynamics(q, v)
-        Minv_Jt = np.linalg.solve(M, J.T)
-        Lambda = np.linalg.inv(J @ Minv_Jt)
-        F = Lambda @ J @ np.linalg.solve(M, h)
-        vdot = np.linalg.solve(M, J.T @ F + tau_null - h)
+        J, Minv_Jt, Lambda, vdot = _motion_without_task_demand(block, nominal, q, v, integral, 6)
         # a_0 on the held coordinates: the posture PID (its error functions are tested above).
         e, de = posture.errors_and_rates(q, v)
         a = np.zeros(10)
