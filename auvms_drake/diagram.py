@@ -39,7 +39,7 @@ from auvms_drake.planar.plant import add_auvms_plant, rigid_body_params
 from auvms_drake.scenario import Scenario
 from auvms_drake.planar.sensors import Sensors
 from auvms_drake.planar.thrusters import ThrustGeneralizedForce, Thrusters
-from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
+from auvms_drake.physics.joint_motors import JointMotors, joint_selection
 
 # The arm's motor joints of models/auvms_planar.urdf (no actuators there: the torques enter
 # as a generalized force, which the added-mass block sees).

@@ -310,7 +310,7 @@ class ControllerConfig:
     Gamma: typing.List[float] = _f(2.0, 2.0)
     # The controller's model holds `uncertainty` x the true dynamic parameters (0.8:
     # 20 % parametric uncertainty); `uncertainty_factors` overrides single parameters
-    # (names in auvms_drake.control.task_space.UNCERTAIN_PARAMETERS).
+    # (names in auvms_drake.planar.task_space.UNCERTAIN_PARAMETERS).
     uncertainty: float = 0.8
     uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
     fuzzy: FuzzyPIDConfig = dc.field(default_factory=FuzzyPIDConfig)

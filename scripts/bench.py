@@ -12,11 +12,11 @@ import pathlib
 import timeit
 
 from auvms_drake.control.fuzzy import infer_scalar
-from auvms_drake.profiling import CallCounter
-from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
+from profiling import CallCounter
+from bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
-from auvms_drake.control.task_space import task_terms
+from auvms_drake.planar.task_space import task_terms
 
 
 def closed_loop(duration, controller, implementation):

@@ -17,7 +17,7 @@ import tempfile
 import time
 
 from auvms_drake.studies.batch import execute
-from auvms_drake.bench_io import machine_info, save_and_print
+from bench_io import machine_info, save_and_print
 from auvms_drake.studies.montecarlo import montecarlo_specs
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 

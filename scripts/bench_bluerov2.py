@@ -42,7 +42,7 @@ import time
 
 from pydrake.systems.analysis import SimulatorConfig
 
-from auvms_drake.bench_io import machine_info, reference_workload_s
+from bench_io import machine_info, reference_workload_s
 from auvms_drake.scenario_io import load_scenario
 from auvms_drake.vehicle.simulation import build_vehicle_simulation
 

@@ -38,8 +38,8 @@ import pathlib
 import tempfile
 import time
 
-from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
-from auvms_drake.profiling import CallCounter
+from bench_io import machine_info, reference_workload_s, save_and_print
+from profiling import CallCounter
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.vehicle.simulation import build_vehicle_simulation
 

@@ -17,8 +17,8 @@ import argparse
 import pathlib
 import time
 
-from auvms_drake.profiling import CallCounter
-from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
+from profiling import CallCounter
+from bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.scenario_io import WATER_IMPLEMENTATIONS, apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation
 

@@ -22,13 +22,13 @@ import time
 
 import numpy as np
 
-from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
+from bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.control.general_task import GeneralTaskModel
 from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms
 from auvms_drake.control.plant_task_model import PlantTaskModel
 from auvms_drake.control.posture import Posture
 from auvms_drake.control.task_kinematics import EndEffectorTask
-from auvms_drake.control.task_space import NominalModel, task_terms
+from auvms_drake.planar.task_space import NominalModel, task_terms
 from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.task_model import NominalTaskModel

@@ -35,8 +35,8 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import BasicVector, DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
-from auvms_drake.profiling import CallCounter
-from auvms_drake.bench_io import machine_info, reference_workload_s, save_and_print
+from profiling import CallCounter
+from bench_io import machine_info, reference_workload_s, save_and_print
 from auvms_drake.water import HydroBody, add_water, shapes
 
 LINK = dict(mass=0.3, length=0.15, radius=0.02)

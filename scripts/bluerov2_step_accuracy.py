@@ -30,7 +30,7 @@ import time
 import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
-from auvms_drake.bench_io import machine_info, save_and_print
+from bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import load_scenario
 from auvms_drake.vehicle.simulation import build_vehicle_simulation, vehicle_timeseries
 

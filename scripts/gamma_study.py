@@ -53,7 +53,7 @@ import numpy as np
 from auvms_drake.report.figures import save_figure
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation, timeseries, tracking_metrics
-from auvms_drake.control.task_space import task_terms
+from auvms_drake.planar.task_space import task_terms
 
 LAWS = ("l-pid", "nl-pid", "proposed")
 

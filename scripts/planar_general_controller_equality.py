@@ -14,7 +14,7 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.bench_io import machine_info, save_and_print
+from bench_io import machine_info, save_and_print
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation, timeseries, tracking_metrics
 

@@ -1,5 +1,11 @@
 """Shared helpers: scenarios with chosen effects, and one-shot simulations."""
 
+import pathlib
+import sys
+
+# The benchmark helpers (scripts/profiling.py: CallCounter) live beside the benchmarks, outside the package.
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "scripts"))
+
 import numpy as np
 import pytest
 

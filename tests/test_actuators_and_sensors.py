@@ -13,8 +13,8 @@ from auvms_drake.planar.plant import add_auvms_plant
 from auvms_drake.planar.sensors import Sensors
 from auvms_drake.planar.thrusters import planar_allocation_matrix, planar_thrusters
 from auvms_drake.scenario import JointFrictionConfig, SensorConfig, ThrusterConfig
-from auvms_drake.vehicle.thruster_layout import allocate, allocation_pseudo_inverse
-from auvms_drake.vehicle.thruster_layout import allocation_matrix as general_allocation_matrix
+from auvms_drake.physics.thruster_layout import allocate, allocation_pseudo_inverse
+from auvms_drake.physics.thruster_layout import allocation_matrix as general_allocation_matrix
 from conftest import make_scenario, run
 
 
@@ -95,7 +95,7 @@ def test_planar_thrust_map_equals_drakes_propeller_through_the_plant_jacobian(rn
     from pydrake.systems.framework import DiagramBuilder
 
     from auvms_drake.planar.thrusters import ThrustGeneralizedForce
-    from auvms_drake.vehicle.thrusters import propeller_infos
+    from auvms_drake.physics.thrusters import propeller_infos
 
     cfg = ThrusterConfig()
     builder = DiagramBuilder()

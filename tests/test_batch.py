@@ -16,7 +16,7 @@ from auvms_drake.studies.montecarlo import write_summary as montecarlo_summary
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario
 from auvms_drake.studies.sweep import parse_param, sweep_specs
 from auvms_drake.studies.sweep import write_summary as sweep_summary
-from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
+from auvms_drake.planar.task_space import UNCERTAIN_PARAMETERS
 
 # joint_friction.viscous = 1000 N m s/rad makes link 2's time constant ~50 us: the fixed
 # 10 ms RK3 step is unstable and the run diverges within two steps, deliberately.

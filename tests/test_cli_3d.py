@@ -22,7 +22,7 @@ from pydrake.multibody.plant import MultibodyPlant
 
 from auvms_drake.cli import main
 from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle import bluerov2_heavy as rov
+from auvms_drake.vehicles import bluerov2_heavy as rov
 from auvms_drake.vehicle.model import add_bluerov2_heavy_alpha
 
 SCENARIO = "bluerov2_heavy_alpha"

@@ -8,10 +8,10 @@ from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
 from auvms_drake.control.fuzzy import infer_scalar
 from auvms_drake.control.fuzzy_pid import FuzzyPID
 from auvms_drake.planar.kinematics import RigidBodyParams, forward_kinematics, jacobian, jacobian_dot_times_v
-from auvms_drake.control.redundancy import RedundancyResolution
+from auvms_drake.planar.redundancy import RedundancyResolution
 from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig
 from auvms_drake.simulate import build_simulation, tracking_metrics
-from auvms_drake.control.task_space import NominalModel, task_terms
+from auvms_drake.planar.task_space import NominalModel, task_terms
 from conftest import make_scenario, plant_acceleration
 
 PAPER_PLANT = [

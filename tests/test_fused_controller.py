@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from auvms_drake.profiling import CallCounter
+from profiling import CallCounter
 from auvms_drake.scenario_io import apply_overrides, load_scenario
 from auvms_drake.simulate import advance, build_simulation, timeseries
 

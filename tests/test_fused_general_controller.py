@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from auvms_drake.control.fused_general_controller import FusedGeneralController
-from auvms_drake.profiling import CallCounter
+from profiling import CallCounter
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario
 from auvms_drake.vehicle.simulation import build_vehicle_simulation, vehicle_timeseries
 

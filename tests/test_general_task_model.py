@@ -20,9 +20,9 @@ from auvms_drake.control.general_task import GeneralTaskModel
 from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms, uncertainty_factors
 from auvms_drake.control.plant_task_model import PlantTaskModel
 from auvms_drake.control.posture import Posture, rotation_vector
-from auvms_drake.control.redundancy import split_task_force
+from auvms_drake.planar.redundancy import split_task_force
 from auvms_drake.control.task_kinematics import EndEffectorTask
-from auvms_drake.control.task_space import NominalModel
+from auvms_drake.planar.task_space import NominalModel
 from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.planar.task_model import NominalTaskModel

@@ -16,7 +16,7 @@ from pydrake.systems.framework import DiagramBuilder
 from auvms_drake.diagram import ARM_JOINTS
 from auvms_drake.planar.plant import add_auvms_plant
 from auvms_drake.scenario import JointMotorConfig, Scenario
-from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
+from auvms_drake.physics.joint_motors import JointMotors, joint_selection
 
 PERIOD = Scenario().control_period  # 10 ms, the latch of the motor drivers
 T = JointMotorConfig().time_constant  # 20 ms

@@ -16,7 +16,7 @@ import pytest
 from auvms_drake.planar.general_water import planar_hydro_bodies
 from auvms_drake.runner import simulate_run
 from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
-from auvms_drake.profiling import CallCounter
+from profiling import CallCounter
 from auvms_drake.scenario_io import ScenarioError, apply_overrides, load_scenario, validate
 from auvms_drake.simulate import advance, build_simulation, timeseries
 

@@ -17,15 +17,15 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from auvms_drake.vehicle import attitude_noise
-from auvms_drake.vehicle import bluerov2_heavy as rov
-from auvms_drake.vehicle.current import GaussMarkovCurrent3D, OceanCurrent3D
-from auvms_drake.vehicle.disturbance import BodyWrench, WorldWrench, constant_world_wrench
+from auvms_drake.physics import attitude_noise
+from auvms_drake.vehicles import bluerov2_heavy as rov
+from auvms_drake.physics.current import GaussMarkovCurrent3D, OceanCurrent3D
+from auvms_drake.physics.disturbance import BodyWrench, WorldWrench, constant_world_wrench
 from auvms_drake.vehicle.model import add_bluerov2_heavy_alpha, default_positions, level_trim
-from auvms_drake.vehicle.sensors import StateSensorConfig, StateSensors
-from auvms_drake.vehicle.joint_motors import JointMotors, joint_selection
-from auvms_drake.vehicle.thruster_layout import allocate, allocation_matrix, allocation_pseudo_inverse, wrench_axis_indices
-from auvms_drake.vehicle.thrusters import Thrusters
+from auvms_drake.physics.sensors import StateSensorConfig, StateSensors
+from auvms_drake.physics.joint_motors import JointMotors, joint_selection
+from auvms_drake.physics.thruster_layout import allocate, allocation_matrix, allocation_pseudo_inverse, wrench_axis_indices
+from auvms_drake.physics.thrusters import Thrusters
 
 H = 1.0 / math.sqrt(2.0)
 FWD, REV = 51.44, 39.91  # doc section 6, T200 at 16 V
@@ -453,7 +453,7 @@ def test_open_loop_bluerov2_at_rest_stays_at_rest_with_trim_and_hold_torques():
     """Water on, still water, no thrust, no disturbance: trimmed and held, nothing moves,
     from the hanging rest and from the doc's stretched pose (constant hold torques).
     Fails if the float, the hold torques, or the wiring of buoyancy/gravity were wrong."""
-    from auvms_drake.vehicle.current import ConstantCurrent3D
+    from auvms_drake.physics.current import ConstantCurrent3D
     from auvms_drake.vehicle.open_loop import OpenLoopOptions, build_bluerov2_open_loop
 
     opts = OpenLoopOptions(wrench_B=[0.0] * 6, current=ConstantCurrent3D([0.0, 0.0, 0.0]), disturbance_frame="none",

@@ -30,10 +30,10 @@ from auvms_drake.control.controller_names import CONTROLLERS, OPEN_LOOP  # noqa:
 from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
 from auvms_drake.control.fuzzy_pid import FuzzyPID
 from auvms_drake.control.pid import PIDFeedback
-from auvms_drake.control.redundancy import RedundancyResolution
+from auvms_drake.planar.redundancy import RedundancyResolution
 from auvms_drake.scenario import Scenario
 from auvms_drake.planar.task_model import NominalTaskModel
-from auvms_drake.control.task_space import NominalModel
+from auvms_drake.planar.task_space import NominalModel
 from auvms_drake.control.trajectory import Trajectory
 from auvms_drake.control.trajectory_source import DesiredTrajectory
 
@@ -172,7 +172,7 @@ def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
     )
     trajectory = Trajectory(c.trajectory)
     if c.implementation == "fused":
-        from auvms_drake.control.fused_controller import FusedController
+        from auvms_drake.planar.fused_controller import FusedController
 
         fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
         fused.set_name(f"controller_{law.replace('-', '_')}_fused")

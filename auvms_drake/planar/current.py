@@ -25,7 +25,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from auvms_drake.scenario import ConstantCurrent
-from auvms_drake.vehicle.current import add_gauss_markov_current
+from auvms_drake.physics.current import add_gauss_markov_current
 
 
 def OceanCurrent(cfg):

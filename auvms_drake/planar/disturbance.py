@@ -23,7 +23,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from auvms_drake.planar.kinematics import RigidBodyParams
 from auvms_drake.scenario import DisturbanceConfig
-from auvms_drake.control.symbolic_block import symbolic_block
+from auvms_drake.physics.symbolic_block import symbolic_block
 
 
 def disturbance_force(t, q, cfg: DisturbanceConfig, params: RigidBodyParams = RigidBodyParams()):

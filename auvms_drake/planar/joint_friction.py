@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from auvms_drake.scenario import JointFrictionConfig
-from auvms_drake.control.symbolic_block import symbolic_block
+from auvms_drake.physics.symbolic_block import symbolic_block
 
 
 def friction_torque(w, coulomb, viscous, smoothing_velocity, tanh=np.tanh):

@@ -22,7 +22,7 @@ Block (vehicle.sensors.StateSensors, named "sensors"):
 from __future__ import annotations
 
 from auvms_drake.scenario import SensorConfig
-from auvms_drake.vehicle.sensors import StateSensorConfig, StateSensors
+from auvms_drake.physics.sensors import StateSensorConfig, StateSensors
 
 
 def planar_sensor_config(cfg: SensorConfig) -> StateSensorConfig:

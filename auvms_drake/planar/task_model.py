@@ -17,7 +17,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from auvms_drake.control.pid import clipped_integral_step
-from auvms_drake.control.task_space import NominalModel, task_terms, wrap_angle
+from auvms_drake.planar.task_space import NominalModel, task_terms, wrap_angle
 
 
 def posture_integral_update(integral, q, q_nominal, h, limit):

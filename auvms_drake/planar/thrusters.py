@@ -32,10 +32,10 @@ import math
 
 import numpy as np
 
-from auvms_drake.control.symbolic_block import symbolic_block
+from auvms_drake.physics.symbolic_block import symbolic_block
 from auvms_drake.scenario import ThrusterConfig
-from auvms_drake.vehicle.thruster_layout import Thruster, allocation_matrix, wrench_axis_indices
-from auvms_drake.vehicle.thrusters import Thrusters as GeneralThrusters
+from auvms_drake.physics.thruster_layout import Thruster, allocation_matrix, wrench_axis_indices
+from auvms_drake.physics.thrusters import Thrusters as GeneralThrusters
 
 HULL = "hull"
 PLANAR_WRENCH_AXES = ("X", "Y", "N")

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvms_drake.control.task_space import NominalModel, task_terms
+from auvms_drake.planar.task_space import NominalModel, task_terms
 
 _ZERO3 = (0.0, 0.0, 0.0)
 

@@ -71,7 +71,7 @@ class Scene3D:
         from pydrake.systems.framework import DiagramBuilder
 
         from auvms_drake.vehicle.simulation import add_model
-        from auvms_drake.vehicle.thruster_layout import frame_with_z_along
+        from auvms_drake.physics.thruster_layout import frame_with_z_along
 
         self.meshcat = meshcat
         builder = DiagramBuilder()
@@ -126,7 +126,7 @@ class Scene3D:
         """Poses everything at time t into Meshcat's animation (Meshcat must be recording)."""
         from pydrake.math import RotationMatrix
 
-        from auvms_drake.vehicle.thruster_layout import frame_with_z_along
+        from auvms_drake.physics.thruster_layout import frame_with_z_along
 
         self.context.SetTime(float(t))
         self.plant.SetPositions(self.plant_context, q)

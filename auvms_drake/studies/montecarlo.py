@@ -31,7 +31,7 @@ from auvms_drake.scenario import MonteCarloConfig, Scenario
 from auvms_drake.scenario_io import ScenarioError, dump_scenario, scenario_kind, validate
 from auvms_drake.studies.statistics import moving_rms, paired, summarize
 from auvms_drake.studies.ranking import TASK_AXES
-from auvms_drake.control.task_space import UNCERTAIN_PARAMETERS
+from auvms_drake.planar.task_space import UNCERTAIN_PARAMETERS
 
 STREAM = 7
 # (label, metrics group, axis or None, metric): what the summary reports.

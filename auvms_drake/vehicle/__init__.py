@@ -14,6 +14,6 @@ the frames, formulas and sources; scripts/example_bluerov2_open_loop.py shows th
 Importing this package does not import Drake.
 """
 
-from auvms_drake.vehicle.thruster_layout import Thruster, allocate, allocation_matrix
+from auvms_drake.physics.thruster_layout import Thruster, allocate, allocation_matrix
 
 __all__ = ["Thruster", "allocate", "allocation_matrix"]

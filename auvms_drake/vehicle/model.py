@@ -16,7 +16,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.tree import BodyIndex
 
-from auvms_drake.vehicle import bluerov2_heavy as rov
+from auvms_drake.vehicles import bluerov2_heavy as rov
 
 MODELS_DIR = pathlib.Path(__file__).resolve().parents[2] / "models"
 

@@ -31,11 +31,11 @@ import typing
 import numpy as np
 from pydrake.systems.analysis import Simulator, SimulatorConfig
 
-from auvms_drake.vehicle import bluerov2_heavy as rov
-from auvms_drake.vehicle.current import GaussMarkovCurrent3D
+from auvms_drake.vehicles import bluerov2_heavy as rov
+from auvms_drake.physics.current import GaussMarkovCurrent3D
 from auvms_drake.vehicle.model import hold_torques  # noqa: F401  (its home before vehicle/model.py)
 from auvms_drake.vehicle.scenario import VehicleScenario
-from auvms_drake.vehicle.sensors import StateSensorConfig, StateSensors
+from auvms_drake.physics.sensors import StateSensorConfig, StateSensors
 from auvms_drake.vehicle.simulation import build_vehicle_simulation
 
 

@@ -36,9 +36,9 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from auvms_drake.control.trajectory3d import Trajectory3DConfig
 from auvms_drake.scenario import BatchConfig, DisturbanceEstimatorConfig, FuzzyPIDConfig, MonteCarloConfig, PIDGains
-from auvms_drake.vehicle import bluerov2_heavy as rov
-from auvms_drake.vehicle.current import ConstantCurrent3D, GaussMarkovCurrent3D
-from auvms_drake.vehicle.sensors import StateSensorConfig
+from auvms_drake.vehicles import bluerov2_heavy as rov
+from auvms_drake.physics.current import ConstantCurrent3D, GaussMarkovCurrent3D
+from auvms_drake.physics.sensors import StateSensorConfig
 
 KIND = "vehicle3d"
 

@@ -40,14 +40,14 @@ from auvms_drake.scenario_io import ScenarioError
 from auvms_drake.report.outputs import FEEDBACK_UNITS
 from auvms_drake.studies.ranking import TASK_AXES
 from auvms_drake.simulate import _install_divergence_monitor
-from auvms_drake.vehicle.current import OceanCurrent3D
-from auvms_drake.vehicle.disturbance import BodyWrench, constant_world_wrench
+from auvms_drake.physics.current import OceanCurrent3D
+from auvms_drake.physics.disturbance import BodyWrench, constant_world_wrench
 from auvms_drake.vehicle.model import MODELS_DIR, hold_torques, level_trim
 from auvms_drake.vehicle.scenario import Box, Coefficients, Cylinder, Ellipsoid, Sphere, VehicleScenario
-from auvms_drake.vehicle.sensors import StateSensors, channel_kinds
-from auvms_drake.vehicle.spatial_forces import sum_spatial_forces
-from auvms_drake.vehicle.thruster_layout import Thruster
-from auvms_drake.vehicle.thrusters import Thrusters
+from auvms_drake.physics.sensors import StateSensors, channel_kinds
+from auvms_drake.physics.spatial_forces import sum_spatial_forces
+from auvms_drake.physics.thruster_layout import Thruster
+from auvms_drake.physics.thrusters import Thrusters
 from auvms_drake.water.body import HydroBody
 
 

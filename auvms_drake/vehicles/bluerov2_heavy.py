@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from auvms_drake.vehicle.thruster_layout import Thruster
+from auvms_drake.physics.thruster_layout import Thruster
 
 MODEL_URL = "package://auvms_drake/bluerov2_heavy_alpha.urdf"
 MODEL_NAME = "bluerov2_heavy_alpha"

@@ -31,7 +31,7 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, RandomSource
 
-from auvms_drake.vehicle import gauss_markov
+from auvms_drake.physics import gauss_markov
 
 
 @dc.dataclass

@@ -45,7 +45,7 @@ from pydrake.multibody.plant import Propeller, PropellerInfo
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Demultiplexer, FirstOrderLowPassFilter, PassThrough, Saturation
 
-from auvms_drake.vehicle.thruster_layout import (
+from auvms_drake.physics.thruster_layout import (
     allocate_floats,
     allocation_matrix,
     allocation_pseudo_inverse,

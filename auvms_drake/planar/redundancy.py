@@ -14,7 +14,7 @@
 from __future__ import annotations
 
 from auvms_drake.control.force_split import TaskForceSplitBlock
-from auvms_drake.control.task_space import body_wrench_and_joint_torques
+from auvms_drake.planar.task_space import body_wrench_and_joint_torques
 
 
 def split_task_force(J, tau_ct, null, psi):

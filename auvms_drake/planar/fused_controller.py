@@ -33,9 +33,9 @@ from auvms_drake.control.control_law import law_gains, task_force
 from auvms_drake.control.disturbance_estimator import estimate, upsilon_update
 from auvms_drake.control.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
 from auvms_drake.control.pid import pid_feedback, pid_integral_update, task_errors
-from auvms_drake.control.redundancy import split_task_force
+from auvms_drake.planar.redundancy import split_task_force
 from auvms_drake.planar.task_model import posture_integral_update
-from auvms_drake.control.task_space import task_terms
+from auvms_drake.planar.task_space import task_terms
 
 FusedState = namedview(
     "FusedState", ["posture_psi", "posture_th1", "posture_th2", "feedback_x", "feedback_y", "upsilon_x", "upsilon_y"]

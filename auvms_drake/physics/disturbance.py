@@ -30,7 +30,7 @@ from pydrake.multibody.plant import ExternallyAppliedSpatialForce, Propeller, Pr
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantValueSource
 
-from auvms_drake.vehicle.thruster_layout import frame_with_z_along
+from auvms_drake.physics.thruster_layout import frame_with_z_along
 
 
 def _body(plant, name):

@@ -61,7 +61,7 @@ from pydrake.systems.primitives import (
     RandomSource,
 )
 
-from auvms_drake.vehicle.attitude_noise import perturb
+from auvms_drake.physics.attitude_noise import perturb
 
 
 @dc.dataclass
