@@ -13,9 +13,8 @@
         batch options: [--scenario ...] [--set ...] [--duration S] [--seed N]
                        [--workers N] [--scheduler ADDRESS] [--resume] [--retry-failed] [--quiet]
 
-A 3-D scenario (`kind: vehicle3d`, e.g. the built-in bluerov2_heavy_alpha) runs with every
-command: run (its --controller defaults to none, the open-loop commands; a law closes the loop
-on the tool point), table2, sweep, montecarlo, diagram; docs/vehicles.md.
+Every scenario (the paper's planar AUVMS, the BlueROV2 Heavy + arm, a model of your own)
+runs with every command; --controller none runs the open-loop commands.
 
 Bad input exits with status 2 and one line naming the key and value; a diverging run exits
 with status 1 and names the time; nothing is written unless the run completes.
@@ -28,14 +27,8 @@ import pathlib
 import sys
 
 from auvms_drake.control.controller_names import CONTROLLERS as LAWS, WITH_OPEN_LOOP
-from auvms_drake.scenario_io import (
-    ScenarioError,
-    apply_overrides,
-    builtin_names,
-    dump_scenario,
-    load_scenario,
-    scenario_kind,
-)
+from auvms_drake.errors import ScenarioError, SimulationDiverged
+from auvms_drake.scenario import apply_overrides, builtin_names, dump_scenario, load_scenario
 
 CONTROLLERS = WITH_OPEN_LOOP  # --controller's choices: the three laws and none
 
@@ -45,9 +38,8 @@ def _resolved_scenario(args):
     scenario = load_scenario(args.scenario)
     overrides = list(args.set or [])
     if getattr(args, "implementation", None) is not None:
-        # First, so that an explicit --set controller.implementation=... still wins. Both
-        # kinds have the two (planar: control/fused_controller.py; vehicle3d:
-        # control/fused_general_controller.py), bit-identical.
+        # First, so that an explicit --set controller.implementation=... still wins (the
+        # blocks and the fused controller are bit-identical).
         overrides.insert(0, f"controller.implementation={args.implementation}")
     if getattr(args, "duration", None) is not None:
         overrides.append(f"duration={args.duration!r}")
@@ -56,14 +48,26 @@ def _resolved_scenario(args):
     return apply_overrides(scenario, overrides)
 
 
-def cmd_run(args) -> int:
-    from auvms_drake.report.outputs import atomic_directory, check_replaceable
-    from auvms_drake.runner import simulate_run, write_run
-    from auvms_drake.report.visualization import LiveView, record_replay, start_meshcat
+def _max_errors(metrics) -> str:
+    from auvms_drake.control.task_axes import error_unit
 
+    if "tracking" not in metrics:
+        end = metrics["vehicle_end_W"]
+        return f"vehicle at ({end[0]:.2f}, {end[1]:.2f}, {end[2]:.2f}) m"
+    return "max error " + ", ".join(f"{a} {1000 * m['max_error']:.2f} {error_unit(a)}" for a, m in metrics["tracking"].items())
+
+
+def cmd_run(args) -> int:
+    import time
+
+    from auvms_drake.report.diagram_graph import GRAPHVIZ_HINT
+    from auvms_drake.report.outputs import atomic_directory, check_replaceable
+    from auvms_drake.report.recording import LiveView, record_replay, start_meshcat
+    from auvms_drake.report.run_report import write_run
+    from auvms_drake.simulation.run import simulate_run
+
+    start = time.perf_counter()
     scenario = _resolved_scenario(args)
-    if scenario_kind(scenario) == "vehicle3d":
-        return _run_vehicle(args, scenario)
     args.controller = args.controller or "proposed"
     check_replaceable(args.out)  # before the run, not after it
     record = not args.no_recording
@@ -79,55 +83,20 @@ def cmd_run(args) -> int:
         print("auvms: interrupted; nothing written", file=sys.stderr)
         return 130
     with atomic_directory(args.out, kind="run") as tmp:
-        write_run(tmp, scenario, args.controller, sim, series, metrics, record=record, live=live)
+        has_dot = write_run(tmp, sim, series, metrics, record=record, live=live)
     wall = metrics["wall_time_s"]
-    summary = ""
-    if "tracking" in metrics:
-        tr = metrics["tracking"]
-        summary = f"; max error x {1000 * tr['x']['max_error']:.2f} mm, y {1000 * tr['y']['max_error']:.2f} mm"
+    total = time.perf_counter() - start
     print(
-        f"{args.controller}: simulated {scenario.duration:g} s in {wall:.2f} s "
-        f"({metrics['realtime_factor']:.0f}x real time){summary}; outputs in {args.out}"
+        f"{args.controller}: simulated {scenario.duration:g} s of {scenario.name} in {wall:.2f} s "
+        f"({metrics['realtime_factor']:.0f}x real time), {total:.1f} s with the outputs; {_max_errors(metrics)}; "
+        f"outputs in {args.out}"
     )
+    if not has_dot:
+        print(f"auvms: no SVG graphs (Graphviz's dot is not installed; the .dot files are written): {GRAPHVIZ_HINT}")
     if live is not None:
         if not record:  # the recording already put the replay into the live view
             record_replay(live.scene, series)
         _keep_serving()
-    return 0
-
-
-def _check_vehicle_controller(args, scenario):
-    # A 3-D scenario runs open loop unless a law is named (its open_loop branch is the default).
-    if args.controller is None:
-        args.controller = "none"
-
-
-def _run_vehicle(args, scenario) -> int:
-    """`auvms run` of a 3-D vehicle scenario (open loop or a law): the outputs of run_3d.py."""
-    from auvms_drake.report.outputs import atomic_directory, check_replaceable
-    from auvms_drake.run_3d import simulate_vehicle_run, write_vehicle_run
-    from auvms_drake.studies.ranking import error_unit
-
-    _check_vehicle_controller(args, scenario)
-    if args.meshcat:
-        raise ScenarioError("--meshcat: no live view of a 3-D scenario yet; recording.html in --out replays the run")
-    check_replaceable(args.out)  # before the run, not after it
-    try:
-        sim, series, metrics = simulate_vehicle_run(scenario, args.controller, realtime_rate=args.realtime_rate or 0.0)
-    except KeyboardInterrupt:
-        print("auvms: interrupted; nothing written", file=sys.stderr)
-        return 130
-    with atomic_directory(args.out, kind="run") as tmp:
-        write_vehicle_run(tmp, scenario, sim, series, metrics, record=not args.no_recording)
-    end = metrics["vehicle_end_W"]
-    where = f"vehicle at ({end[0]:.2f}, {end[1]:.2f}, {end[2]:.2f}) m"
-    if "tracking" in metrics:
-        where = "max error " + ", ".join(f"{a} {1000 * m['max_error']:.2f} {error_unit(k)}"
-                                         for k, (a, m) in enumerate(metrics["tracking"].items()))
-    print(
-        f"{args.controller}: simulated {scenario.duration:g} s of {scenario.name} (3-D) in {metrics['wall_time_s']:.2f} s "
-        f"({metrics['realtime_factor']:.0f}x real time); {where}; outputs in {args.out}"
-    )
     return 0
 
 
@@ -144,37 +113,29 @@ def _keep_serving():
 
 
 def cmd_table2(args) -> int:
+    from auvms_drake.control.task_axes import error_unit
     from auvms_drake.report.outputs import check_replaceable
-    from auvms_drake.runner import table2
+    from auvms_drake.studies.ranking import ANALYSIS, DEFAULT_REL_TOL, METRIC_NAMES, ranking_text
+    from auvms_drake.studies.table2 import table2
 
     scenario = _resolved_scenario(args)
     check_replaceable(args.out)  # before the three runs, not after them
-    if scenario_kind(scenario) == "vehicle3d":
-        return _table2_vehicle(args, scenario)
-    results = table2(scenario, args.out)
-    for name, axes in results.items():
-        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} mm RMS {1000 * m['rms']:.3f} mm" for a, m in axes.items()))
-    from auvms_drake.studies.ranking import ANALYSIS, DEFAULT_REL_TOL, comparison_lines
-    from auvms_drake.runner import PAPER_TABLE2
-
-    print(f"ranking, best first ('=' within {100 * DEFAULT_REL_TOL:g} %):")
-    for line in comparison_lines(results, {k: PAPER_TABLE2[k] for k in results}):
-        print(f"  {line}")
-    print(f"  with controller.Gamma = {list(scenario.controller.Gamma)} kg/s; the ranking hinges on it: {ANALYSIS}")
+    table = table2(scenario, args.out)
+    late = all(table["after"].values())
+    shown = table["after"] if late else table["whole"]
+    window = "from t = 5 s on (the start-up excluded), as table2.md ranks" if late else "over the whole run"
+    print(f"max error (ME) and RMS {window}:")
+    for name, axes in shown.items():
+        print(f"  {name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.3g} {error_unit(a)} RMS {1000 * m['rms']:.3g} {error_unit(a)}"
+                                          for a, m in axes.items()))
+    print(f"ranking {window}, best first ('=' within {100 * DEFAULT_REL_TOL:g} %):")
+    for key, groups in table["ranking"]["ours_after_5s" if late else "ours"].items():
+        axis, metric = key.split("_", 1)
+        print(f"  {axis} {METRIC_NAMES[metric]}: {ranking_text(groups)}")
+    if table["paper"] is not None:
+        print(f"  the paper's Table 2 and its ranking are beside ours in table2.md; with controller.Gamma = "
+              f"{list(scenario.controller.Gamma)} kg/s the ranking hinges on it: {ANALYSIS}")
     print(f"table in {args.out}/table2.md")
-    return 0
-
-
-def _table2_vehicle(args, scenario) -> int:
-    """`auvms table2` on a 3-D scenario: the three laws, their errors per axis and ranking."""
-    from auvms_drake.run_3d import vehicle_table2
-    from auvms_drake.studies.ranking import error_unit
-
-    results = vehicle_table2(scenario, args.out)
-    for name, axes in results.items():
-        print(f"{name:9s} " + "  ".join(f"{a}: ME {1000 * m['max_error']:.2f} {error_unit(k)} RMS {1000 * m['rms']:.3f} {error_unit(k)}"
-                                        for k, (a, m) in enumerate(axes.items())))
-    print(f"table in {args.out}/table2.md (no paper numbers exist for a 3-D vehicle)")
     return 0
 
 
@@ -182,7 +143,9 @@ def cmd_scenario(args) -> int:
     if args.action == "list":
         names = builtin_names()
         width = max(map(len, names))
-        print("\n".join(f"{name:{width}s}  {scenario_kind(load_scenario(name))}" for name in names))
+        for name in names:
+            s = load_scenario(name)
+            print(f"{name:{width}s}  {s.model.file.rsplit('/', 1)[-1]}, {s.duration:g} s")
         return 0
     if not args.scenario:
         raise ScenarioError("scenario show needs a NAME or FILE")
@@ -193,16 +156,10 @@ def cmd_scenario(args) -> int:
 def cmd_diagram(args) -> int:
     from auvms_drake.report.diagram_graph import GRAPHVIZ_HINT, render_graphs
     from auvms_drake.report.outputs import output_files
-    from auvms_drake.simulate import build_simulation
+    from auvms_drake.simulation.build import build_simulation
 
     scenario = _resolved_scenario(args)
-    if scenario_kind(scenario) == "vehicle3d":
-        from auvms_drake.vehicle.simulation import build_vehicle_simulation
-
-        _check_vehicle_controller(args, scenario)
-        sim = build_vehicle_simulation(scenario, controller=args.controller)
-    else:
-        sim = build_simulation(scenario, controller=args.controller or "proposed")
+    sim = build_simulation(scenario, controller=args.controller or "proposed")
     out = pathlib.Path(args.out)
     with output_files(out, kind="diagram") as tmp:  # replaces only the files it wrote before
         files, has_graphviz = render_graphs(sim.diagram, tmp, sim.control.diagram if sim.control else None)
@@ -225,7 +182,7 @@ def _controllers(text, default) -> list[str]:
 def _run_batch(args, scenario, specs, kind):
     from auvms_drake.studies.batch import MANIFEST, RESULTS, SCENARIO, execute, read_results
     from auvms_drake.report.outputs import check_batch_folder
-    from auvms_drake.scenario_io import read_text_file, scenario_from_yaml
+    from auvms_drake.scenario import read_text_file, scenario_from_yaml
 
     if args.summarize:  # no runs: rebuild the summary from what OUT holds
         out = pathlib.Path(args.out)
@@ -335,7 +292,7 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate a scenario and write its outputs")
     scenario_args(run)
     run.add_argument("--controller", choices=CONTROLLERS,
-                     help="control law; none: open loop (the open_loop branch's commands), a 3-D scenario's default (default: proposed)")
+                     help="control law; none: open loop (the open_loop branch's commands) (default: proposed)")
     run.add_argument("--out", default="out/run",
                      help="output folder: new, empty, or an earlier run output, replaced whole on success; anything else is refused")
     run.add_argument("--duration", type=float, help="simulated seconds (default: the scenario's duration)")
@@ -364,8 +321,7 @@ def _parser() -> argparse.ArgumentParser:
 
     diag = sub.add_parser("diagram", help="render the top-level diagram graph")
     scenario_args(diag)
-    diag.add_argument("--controller", choices=CONTROLLERS,
-                      help="control law in the diagram; none is a 3-D scenario's default (default: proposed)")
+    diag.add_argument("--controller", choices=CONTROLLERS, help="control law in the diagram (default: proposed)")
     diag.add_argument("--out", default="diagrams",
                       help="folder of graphs; replaces only the files auvms wrote there, never another file")
     diag.set_defaults(func=cmd_diagram)
@@ -385,7 +341,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--implementation", choices=("fused", "blocks"), default="fused",
             help="controller implementation of every run, replacing the scenario's (default: fused; "
-            "the outputs are bit-identical; fused is ~1.6x faster per planar run, ~1.3x per 3-D run)",
+            "the outputs are bit-identical; fused is ~1.4x faster per planar run, ~1.3x per 3-D run)",
         )
 
     sw = sub.add_parser("sweep", help="vary scenario values over a grid (the paper's Figs. 14-16)")
@@ -406,9 +362,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    from auvms_drake.studies.batch import BatchError
     from auvms_drake.report.outputs import OutputError
-    from auvms_drake.simulate import SimulationDiverged
+    from auvms_drake.studies.batch import BatchError
 
     args = _parser().parse_args(argv)
     try:

@@ -8,54 +8,29 @@
 Every block is sampled: the Python blocks compute on demand from held states, and the
 plant side holds the controller's outputs in C++ ZeroOrderHolds (body wrench, joint
 torques), so the continuous integrator never calls Python controller code between
-samples. The fused controller (fused_controller.py) keeps its outputs in discrete state
-instead, and the plant is then built without those holds (`holds_its_outputs`).
+samples. The fused controllers (control/fused_general_controller.py,
+planar/fused_controller.py) keep their outputs in discrete state instead, and the station is
+then built without those holds.
 
-Diagram `controller` (named after the law):
-    input  q_measured (5), v_measured (5)
-    output body_wrench_B (3), joint_torques (2)
-    output diagnostics (6)   [tau_ct (2), S (2), tau^_dis (2)], for logging
+Diagram `controller_<law>`, for a task of m axes on a plant of nq, nv:
+    input  q_measured (nq), v_measured (nv)
+    output body_wrench_B (6, or 3 on a planar base), joint_torques (one per motor)
+    output diagnostics (3m)   [tau_ct (m), S (m), tau^_dis (m)], for logging
+
+simulation/controller.py chooses the task model and force split (general or planar) and
+attaches the sub-diagram to the station.
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
 
 from auvms_drake.control.control_law import TaskSpaceControlLaw
-from auvms_drake.control.controller_names import CONTROLLERS, OPEN_LOOP  # noqa: F401  (CONTROLLERS: the laws built here)
 from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
 from auvms_drake.control.fuzzy_pid import FuzzyPID
 from auvms_drake.control.pid import PIDFeedback
-from auvms_drake.planar.redundancy import RedundancyResolution
-from auvms_drake.scenario import Scenario
-from auvms_drake.planar.task_model import NominalTaskModel
-from auvms_drake.planar.task_space import NominalModel
-from auvms_drake.control.trajectory import Trajectory
-from auvms_drake.control.trajectory_source import DesiredTrajectory
-
-
-@dataclasses.dataclass
-class ControllerHandles:
-    diagram: object
-    model: NominalModel
-    trajectory: Trajectory
-    python_systems: list
-
-
-def holds_its_outputs(scenario: Scenario, law: str) -> bool:
-    """Whether make_controller(scenario, law, ...) gives a controller whose outputs are
-    discrete state (fused): the plant side then needs no holds on them."""
-    return law in CONTROLLERS and scenario.controller.implementation == "fused"
-
-
-def initial_estimate(scenario: Scenario) -> np.ndarray:
-    """The estimator's random initial value (PAPER.md section 5), drawn from the seed."""
-    r = scenario.controller.estimator.initial_range
-    return np.random.default_rng([scenario.seed, 22]).uniform(-r, r, 2)
 
 
 def assemble_controller(b: DiagramBuilder, law: str, c, h: float, task, split, reference, tau_dis_0):
@@ -132,64 +107,4 @@ def assemble_controller(b: DiagramBuilder, law: str, c, h: float, task, split, r
     return diagram, python
 
 
-def _general_planar_blocks(scenario: Scenario, params):
-    """(task model, force split) of the general path (any AUVMS: control/plant_task_model.py,
-    control/force_split.py) for the planar model: the nominal model is a second plant parsed
-    from the planar URDF, with the planar water as water.HydroBody (planar/general_water.py)
-    and the joint friction, scaled by the scenario's uncertainty. Tested equal to the hand
-    path (NominalTaskModel, RedundancyResolution) to 1e-9 per sample
-    (tests/test_general_task_model.py) and over the paper run (tests/test_planar_general_controller.py)."""
-    from auvms_drake.control.force_split import GeneralizedForceSplit
-    from auvms_drake.control.general_task import GeneralTaskModel
-    from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms
-    from auvms_drake.control.plant_task_model import PlantTaskModel
-    from auvms_drake.control.posture import Posture
-    from auvms_drake.control.task_kinematics import EndEffectorTask
-    from auvms_drake.planar.general_water import planar_hydro_bodies
-
-    c, ns, init = scenario.controller, scenario.controller.null_space, scenario.initial
-    if c.uncertainty_factors:
-        raise ValueError(
-            "controller.task_model = general takes the uncertainty as one factor (controller.uncertainty); "
-            f"controller.uncertainty_factors = {dict(c.uncertainty_factors)} names the planar model's parameters"
-        )
-    bodies = planar_hydro_bodies(scenario.drag, scenario.added_mass, params)
-    friction = JointFrictionModel.from_config(["th1", "th2"], scenario.joint_friction)
-    nominal = NominalPlant(add_planar_auvms, bodies, factor=c.uncertainty, joint_friction=friction)
-    posture = Posture(nominal.plant, [0.0, 0.0, init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit)
-    model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, "end_effector", axes="xy"), posture)
-    return PlantTaskModel(model, scenario.control_period), GeneralizedForceSplit(nominal.plant, 2)
-
-
-def make_controller(scenario: Scenario, law: str, params) -> ControllerHandles:
-    """The controller sub-diagram for law 'proposed', 'nl-pid' or 'l-pid'."""
-    if law not in CONTROLLERS:
-        raise ValueError(f"unknown controller '{law}'; use one of {', '.join(CONTROLLERS)} or none")
-    c = scenario.controller
-    h = scenario.control_period
-    model = NominalModel.from_plant(
-        params, scenario.drag, scenario.added_mass, scenario.joint_friction, c.uncertainty, c.uncertainty_factors
-    )
-    trajectory = Trajectory(c.trajectory)
-    if c.implementation == "fused":
-        from auvms_drake.planar.fused_controller import FusedController
-
-        fused = FusedController(law, model, trajectory, scenario, initial_estimate(scenario))
-        fused.set_name(f"controller_{law.replace('-', '_')}_fused")
-        return ControllerHandles(fused, model, trajectory, [fused])
-    init = scenario.initial
-    b = DiagramBuilder()
-    ns = c.null_space
-    if c.task_model == "general":
-        task, redundancy = _general_planar_blocks(scenario, params)
-        b.AddSystem(task)
-        b.AddSystem(redundancy)
-    else:
-        task = b.AddSystem(
-            NominalTaskModel(model, [init.psi, init.th1, init.th2], ns.kp, ns.kd, ns.ki, ns.integral_limit, h)
-        )
-        redundancy = b.AddSystem(RedundancyResolution())
-    task.set_name("nominal_task_model")
-    redundancy.set_name("redundancy_resolution")
-    diagram, python = assemble_controller(b, law, c, h, task, redundancy, DesiredTrajectory(trajectory), initial_estimate(scenario))
-    return ControllerHandles(diagram, model, trajectory, python)
+__all__ = ["assemble_controller"]

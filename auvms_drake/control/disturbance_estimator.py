@@ -25,13 +25,36 @@ adjugate in plain floats for m <= 3, numpy's solve above.
     state  upsilon (m)         N
 """
 
-from __future__ import annotations
+# No `from __future__ import annotations`: the config dataclass here is loaded by pydrake's
+# yaml_load_typed (scenario/tree.py), which needs its field types as types, not strings.
+
+import dataclasses as dc
+import typing
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.control.pid import axis_count
-from auvms_drake.scenario import DisturbanceEstimatorConfig
+
+
+def _f(*values):
+    return dc.field(default_factory=lambda: list(values))
+
+
+@dc.dataclass
+class DisturbanceEstimatorConfig:
+    """tau^_dis = Upsilon + Gamma mu' with eq. (22)'s update (section 3.2).
+
+    s_coupling multiplies the eq.'s "- M^_mu^-1 S_PID" term (dimensionally loose: read as
+    written in SI, 1; 0 gives the plain disturbance observer, see docs/control.md). The
+    initial estimate is uniform in +/- initial_range N per force axis, and +/-
+    orientation_initial_range N m per orientation axis of a pose task, drawn from the seed.
+    """
+
+    enabled: bool = True
+    s_coupling: float = 1.0
+    initial_range: float = 0.0
+    orientation_initial_range: float = 0.0
 
 
 def estimate(upsilon, gamma, mu_dot):

@@ -1,7 +1,7 @@
 """Block `FusedGeneralController`: the general controller sub-diagram in one LeafSystem, for speed.
 
 The same sample as the six blocks that control/controllers.assemble_controller wires for
-any AUVMS (vehicle/closed_loop.py): DesiredTrajectory, PlantTaskModel, FuzzyPID or
+any AUVMS (simulation/controller.py): DesiredTrajectory, PlantTaskModel, FuzzyPID or
 PIDFeedback, TaskSpaceControlLaw, DisturbanceEstimator, GeneralizedForceSplit. It calls the
 same functions (trajectory.floats, GeneralTaskModel.terms, fuzzy_pid / pid, control_law,
 disturbance_estimator, force_split.ForceSplitMap, Posture.integral_step_from_errors) on the
@@ -12,9 +12,9 @@ port evaluations and array conversions. For batches (`controller.implementation:
 
 The update at t_k computes the commands from the measurement at t_k and stores them in
 discrete state; the outputs are C++ state output ports, so they hold u_k from t_k to
-t_k+1 by themselves and the plant side needs no ZeroOrderHolds. Before the first sample
-the outputs are zero, as the blocks' plant-side holds start (vehicle/simulation.py does not
-latch them at t = 0, unlike the planar diagram).
+t_k+1 by themselves and the plant side needs no ZeroOrderHolds. An initialization event
+writes u_0 before the first update, as the blocks' plant-side holds are latched at t = 0
+(simulation/build.py).
 
 Sizes: m task axes, nq, nv the nominal plant's, k the posture's held coordinates, na the
 joint actuators, w = 6 (floating vehicle) or 3 (planar vehicle).
@@ -31,17 +31,17 @@ joint actuators, w = 6 (floating vehicle) or 3 (planar vehicle).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.control.control_law import law_gains, task_force
 from auvms_drake.control.disturbance_estimator import estimate, upsilon_update
 from auvms_drake.control.force_split import ForceSplitMap
+from auvms_drake.control.fused_sample import FusedSample
 from auvms_drake.control.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
 from auvms_drake.control.general_task import GeneralTaskModel
 from auvms_drake.control.pid import axis_count, pid_feedback, pid_integral_update, task_errors
 
 
-class FusedGeneralController(LeafSystem):
+class FusedGeneralController(FusedSample):
     """Ports in the module docstring.
 
     law: 'proposed', 'nl-pid' or 'l-pid'; c: the controller branch (Kc, Lambda, Gamma,
@@ -50,7 +50,6 @@ class FusedGeneralController(LeafSystem):
     with dimension m and floats(t); tau_dis_0: the estimator's initial value (m)."""
 
     def __init__(self, law, c, period, model: GeneralTaskModel, split: ForceSplitMap, trajectory, tau_dis_0):
-        super().__init__()
         m, nominal = model.m, model.nominal
         axis_count("controller gains", Kc=c.Kc, Lambda=c.Lambda, Gamma=c.Gamma)
         if len(c.Kc) != m or int(trajectory.dimension) != m or split.m != m or len(tau_dis_0) != m:
@@ -58,20 +57,16 @@ class FusedGeneralController(LeafSystem):
         self.law, self.model, self.trajectory = law, model, trajectory
         self._posture, self._split = model.posture, split
         self._m, self._k = m, model.posture.size
-        self._h = float(period)
         self._fuzzy, self._pid, self._Kc, self._Lambda, self._estimator, self._gamma, self._kappa = law_gains(c, law)
         self._zeros = [0.0] * m
+        upsilon0 = np.asarray(tau_dis_0, dtype=float) if self._estimator else np.zeros(m)
+        super().__init__(period, np.concatenate([np.zeros(self._k + m), upsilon0]), (split.wrench_size, split.na, 3 * m))
         self._q = self.DeclareVectorInputPort("q_measured", nominal.nq)
         self._v = self.DeclareVectorInputPort("v_measured", model.nv)
-        upsilon0 = np.asarray(tau_dis_0, dtype=float) if self._estimator else np.zeros(m)
-        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(self._k + m), upsilon0]))
-        self._held = [self.DeclareDiscreteState(n) for n in (split.wrench_size, split.na, 3 * m)]
-        for name, group in zip(("body_wrench_B", "joint_torques", "diagnostics"), self._held):
-            self.DeclareStateOutputPort(name, group)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
 
-    def _update(self, context, discrete_state):
-        """One sample, in the block diagram's order (each block's output, then its update)."""
+    def _sample(self, context):
+        """(wrench, torques, diagnostics, next state) of one sample, in the block diagram's
+        order (each block's output, then its update)."""
         m, k, h = self._m, self._k, self._h
         q = self._q.Eval(context)
         x = context.get_discrete_state(self._state).get_value().tolist()
@@ -98,11 +93,8 @@ class FusedGeneralController(LeafSystem):
             if self._estimator else upsilon
         )
         next_posture = self._posture.integral_step_from_errors(posture_integral, terms.posture_error, h)
-        wrench_group, torque_group, diagnostics_group = self._held
-        discrete_state.set_value(wrench_group, wrench)
-        discrete_state.set_value(torque_group, torques)
-        discrete_state.set_value(diagnostics_group, [*tau_ct, *S, *tau_dis])
-        discrete_state.set_value(self._state, next_posture + next_integral + next_upsilon)
+        return wrench, torques, [*tau_ct, *S, *tau_dis], next_posture + next_integral + next_upsilon
+
 
 
 __all__ = ["FusedGeneralController"]

@@ -15,14 +15,40 @@ m = len(Ke) = len(Kd) = len(K1) = len(K2) (the planar task m = 2).
     state  integral (m)     I, in s
 """
 
-from __future__ import annotations
+# No `from __future__ import annotations`: the config dataclass here is loaded by pydrake's
+# yaml_load_typed (scenario/tree.py), which needs its field types as types, not strings.
+
+import dataclasses as dc
+import typing
 
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from auvms_drake.control.fuzzy import infer_scalar
 from auvms_drake.control.pid import axis_count, clipped_integral_step
-from auvms_drake.scenario import FuzzyPIDConfig
+
+
+def _f(*values):
+    return dc.field(default_factory=lambda: list(values))
+
+
+@dc.dataclass
+class FuzzyPIDConfig:
+    """PID-like fuzzy controller per task axis (section 3.1; OPEN scaling factors).
+
+    u_f = FLC(Ke e, Kd e'),  S_PID = K1 u_f + K2 integral(u_f) dt.
+    Defaults match eq. (34)'s S = e' + 2 Lambda e + Lambda^2 integral(e) where the fuzzy
+    surface is linear on average (u_f = E + dE at the set peaks): K1 Kd = 1,
+    K1 Ke + K2 Kd = 2 Lambda, K2 Ke = Lambda^2, with Ke = 10 /m so that the inputs saturate
+    at 10 cm of error (and 0.3 m/s of error rate). integral_limit (anti-windup) bounds
+    |integral(u_f)| in s. Per task axis (one value: every axis).
+    """
+
+    Ke: typing.List[float] = _f(10.0)
+    Kd: typing.List[float] = _f(10.0 / 3.0)
+    K1: typing.List[float] = _f(0.3)
+    K2: typing.List[float] = _f(0.9)
+    integral_limit: float = 20.0
 
 
 def fuzzy_output(cfg: FuzzyPIDConfig, d, mu, mu_dot):

@@ -4,7 +4,7 @@
     M, h = nominal.dynamics(q, v)            # M^(q) v' + h^(q, v) = tau, in still water
 
 `add_model(plant)` adds the model to an unfinalized MultibodyPlant (vehicle.simulation's
-`lambda p: add_model(p, scenario.model)`, or `add_planar_auvms` below), so the controller's
+`lambda p: add_model(p, scenario.model)`, simulation/plant_model.py), so the controller's
 plant comes from the same model description as the simulated one. The uncertainty factors
 (docs/control.md, "General task model") scale, per category, with `factor` for any
 category not named in `factors`:
@@ -30,7 +30,7 @@ water.kinematics.BodyKinematics, the added-mass quadratic g_i (Coriolis and Munk
 body-rate correction) from water.stacked.StackedAddedMass, drag tau_D from
 water.stacked.StackedDrag, buoyancy tau_B from water.buoyancy (JacobianBuoyancy on the shared
 water Jacobian where it applies, as in the simulated water; else DisplacedWater) and friction from
-planar.joint_friction.friction_torque: the same laws as the simulated water, none re-derived.
+physics.joint_friction.friction_torque: the same laws as the simulated water, none re-derived.
 With every factor 1, M^-1 (tau - h^) is the simulated plant's acceleration in still water
 (tests/test_general_task_model.py, 1e-9).
 
@@ -45,7 +45,7 @@ import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, RotationalInertia, SpatialInertia
 
-from auvms_drake.planar.joint_friction import friction_torque
+from auvms_drake.physics.joint_friction import friction_torque
 from auvms_drake.water.body import HydroBody
 from auvms_drake.water.buoyancy import DisplacedWater, JacobianBuoyancy
 from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies, water_body_order
@@ -59,7 +59,7 @@ UNCERTAINTY_CATEGORIES = (
 
 @dc.dataclass
 class JointFrictionModel:
-    """Smoothed Coulomb + viscous friction on named joints (planar.joint_friction's law):
+    """Smoothed Coulomb + viscous friction on named joints (physics.joint_friction.s law):
     tau_f,i = -(coulomb_i tanh(w_i / smoothing_velocity) + viscous_i w_i)."""
 
     joints: list
@@ -108,17 +108,6 @@ def scaled_spatial_inertia(M_BBo_B: SpatialInertia, f_mass: float, f_rot: float)
     Ixx, Iyy, Izz = I.get_moments() * f_rot
     Ixy, Ixz, Iyz = I.get_products() * f_rot
     return SpatialInertia.MakeFromCentralInertia(m * f_mass, p, RotationalInertia(Ixx, Iyy, Izz, Ixy, Ixz, Iyz))
-
-
-def add_planar_auvms(plant):
-    """add_model for the paper's planar AUVMS (models/auvms_planar.urdf)."""
-    from pydrake.multibody.parsing import Parser
-
-    from auvms_drake.planar.plant import MODEL_URL, MODELS_DIR
-
-    parser = Parser(plant)
-    parser.package_map().AddPackageXml(str(MODELS_DIR / "package.xml"))
-    return parser.AddModels(url=MODEL_URL)
 
 
 class NominalPlant:

@@ -10,11 +10,30 @@ For a task of m axes (m = len(KP) = len(KI) = len(KD); the planar task has m = 2
     state  integral (m)      z, the integrated position error, m s (rad s for angle axes)
 """
 
-from __future__ import annotations
+# No `from __future__ import annotations`: the config dataclass here is loaded by pydrake's
+# yaml_load_typed (scenario/tree.py), which needs its field types as types, not strings.
+
+import dataclasses as dc
+import typing
 
 from pydrake.systems.framework import LeafSystem
 
-from auvms_drake.scenario import PIDGains
+
+
+def _f(*values):
+    return dc.field(default_factory=lambda: list(values))
+
+
+@dc.dataclass
+class PIDGains:
+    """chi = KP e + KI integral(e) + KD e' per task axis (eq. 44); integral_limit in m s.
+    The defaults are the paper's numbers as printed (3.4, 4, 1): the NL-PID's, read as
+    accelerations; the L-PID's force gains must be tuned per vehicle (docs/control.md 7)."""
+
+    KP: typing.List[float] = _f(3.4)
+    KI: typing.List[float] = _f(4.0)
+    KD: typing.List[float] = _f(1.0)
+    integral_limit: float = 1.0
 
 
 def task_errors(d, mu, mu_dot):

@@ -1,8 +1,8 @@
-"""Ocean current in 3-D: a uniform water velocity v_c_W in the world frame W (z up).
+"""Ocean current: a uniform water velocity v_c_W in the world frame W (z up).
 
-Constant (`ConstantCurrent3D`): a C++ ConstantVectorSource.
+Constant (`ConstantCurrent`): a C++ ConstantVectorSource.
 
-Gauss-Markov (`GaussMarkovCurrent3D`): each of the three components follows the exact
+Gauss-Markov (`GaussMarkovCurrent`): each of the three components follows the exact
 discrete Ornstein-Uhlenbeck law of gauss_markov.py, sampled every `sample_period`:
 
     V[k+1] = mean + phi (V[k] - mean) + stddev sqrt(1 - phi^2) w[k],   phi = exp(-h / T)
@@ -15,12 +15,12 @@ constant between samples, so its acceleration is zero except at the samples (the
 Froude-Krylov force of an accelerating current is neglected, as for a slowly varying one).
 A vertical component is allowed; set stddev[2] = 0 and mean_W[2] = 0 for a horizontal current.
 
-Block `OceanCurrent3D` (Diagram):
+Block `OceanCurrent` (Diagram):
     output velocity_W (3)   m/s, in W (to the water systems' current_W inputs)
 """
 
 # No `from __future__ import annotations`: the config dataclasses here are loaded by pydrake's
-# yaml_load_typed (vehicle/scenario.py), which needs their field types as types, not strings.
+# yaml_load_typed (scenario/tree.py), which needs their field types as types, not strings.
 
 import dataclasses as dc
 import math
@@ -35,14 +35,14 @@ from auvms_drake.physics import gauss_markov
 
 
 @dc.dataclass
-class ConstantCurrent3D:
+class ConstantCurrent:
     """A uniform, steady current v_c_W (m/s)."""
 
     velocity_W: typing.List[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
 
 
 @dc.dataclass
-class GaussMarkovCurrent3D:
+class GaussMarkovCurrent:
     """A uniform current that wanders about mean_W; see the module docstring."""
 
     mean_W: typing.List[float] = dc.field(default_factory=lambda: [0.2, 0.1, 0.0])
@@ -78,7 +78,7 @@ class GaussMarkovVelocity(LeafSystem):
 
 def add_gauss_markov_current(builder, mean_W, stddev, max_deviation, time_constant, sample_period):
     """Adds a seeded RandomSource feeding a GaussMarkovVelocity to `builder`; returns the
-    velocity_W output port. The planar current (auvms_drake/planar/current.py) uses it too."""
+    velocity_W output port."""
     noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, len(mean_W), sample_period))
     noise.set_name("current_noise")
     gm = builder.AddSystem(GaussMarkovVelocity(mean_W, stddev, max_deviation, time_constant, sample_period))
@@ -87,8 +87,8 @@ def add_gauss_markov_current(builder, mean_W, stddev, max_deviation, time_consta
     return gm.get_output_port()
 
 
-def _checked_gauss_markov(cfg: GaussMarkovCurrent3D):
-    """(mean, stddev, max_deviation) of a GaussMarkovCurrent3D, each checked."""
+def _checked_gauss_markov(cfg: GaussMarkovCurrent):
+    """(mean, stddev, max_deviation) of a GaussMarkovCurrent, each checked."""
     mean = _vec3(cfg.mean_W, "mean_W")
     dev = _vec3(cfg.max_deviation, "max_deviation", allow_inf=True)
     stddev = _vec3(cfg.stddev, "stddev")
@@ -97,19 +97,19 @@ def _checked_gauss_markov(cfg: GaussMarkovCurrent3D):
     return mean, stddev, dev
 
 
-def OceanCurrent3D(cfg):
-    """The current block for a ConstantCurrent3D or GaussMarkovCurrent3D."""
+def OceanCurrent(cfg):
+    """The current block for a ConstantCurrent or GaussMarkovCurrent."""
     builder = DiagramBuilder()
-    if isinstance(cfg, ConstantCurrent3D):
+    if isinstance(cfg, ConstantCurrent):
         source = builder.AddSystem(ConstantVectorSource(_vec3(cfg.velocity_W, "velocity_W")))
         source.set_name("constant_current")
         builder.ExportOutput(source.get_output_port(), "velocity_W")
-    elif isinstance(cfg, GaussMarkovCurrent3D):
+    elif isinstance(cfg, GaussMarkovCurrent):
         mean, stddev, dev = _checked_gauss_markov(cfg)
         velocity = add_gauss_markov_current(builder, mean, stddev, dev, cfg.time_constant, cfg.sample_period)
         builder.ExportOutput(velocity, "velocity_W")
     else:
-        raise ValueError(f"current must be a ConstantCurrent3D or GaussMarkovCurrent3D, got {type(cfg).__name__}")
+        raise ValueError(f"current must be a ConstantCurrent or GaussMarkovCurrent, got {type(cfg).__name__}")
     diagram = builder.Build()
     diagram.set_name("ocean_current")
     return diagram

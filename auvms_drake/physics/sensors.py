@@ -25,13 +25,14 @@ Noise levels by channel kind (StateSensorConfig), from each joint's type:
     planar               q: position, position, attitude;               v: linear, linear, angular
     revolute, screw, universal:  joint_angle / joint_rate;  prismatic: position / linear_rate
     ball_rpy             q: attitude x3;  v: angular_rate x3
+    a revolute joint of the vehicle's base (`base_joints`, the heading of a planar base):
+                         q: attitude;  v: angular_rate
 or given per channel (noise_std_q, noise_std_v, nq and nv values). The lag's time constants
 are time_constant_q on every q channel and time_constant_v on every v channel, or given per
 channel (time_constants_q, time_constants_v).
 
 The noise is one RandomSource of nq + nv standard normals per sample, scaled by
-[sigma_q; sigma_v]: the draws depend only on the seed, nq + nv and the sample period. The
-planar AUVMS (planar/sensors.py) is this block with its per-channel lists.
+[sigma_q; sigma_v]: the draws depend only on the seed, nq + nv and the sample period. 
 
 Block `StateSensors` (Diagram: C++ blocks, plus one Python LeafSystem when the plant has a
 quaternion):
@@ -42,7 +43,7 @@ quaternion):
 """
 
 # No `from __future__ import annotations`: the config dataclasses here are loaded by pydrake's
-# yaml_load_typed (vehicle/scenario.py), which needs their field types as types, not strings.
+# yaml_load_typed (scenario/tree.py), which needs their field types as types, not strings.
 
 import dataclasses as dc
 import math
@@ -110,13 +111,22 @@ def quaternion_starts(plant):
     return sorted(starts)
 
 
-def channel_kinds(plant):
+def _joint_kinds(joint, base_joints):
+    """(q kinds, v kinds) of one joint; a revolute joint of the vehicle's base turns the
+    vehicle: attitude, not a joint angle."""
+    if joint.name() in base_joints and joint.type_name() == "revolute":
+        return ["attitude"], ["angular_rate"]
+    return _KINDS.get(joint.type_name())
+
+
+def channel_kinds(plant, base_joints=()):
     """(kind of each q entry (nq), kind of each v entry (nv)) from the joint types, as in the
-    table above ("quat" for a quaternion's four slots); ValueError for an unknown joint type."""
+    table above ("quat" for a quaternion's four slots); ValueError for an unknown joint type.
+    base_joints: names of the joints that carry the vehicle (a planar base's x, y, yaw)."""
     q_kinds, v_kinds = [""] * plant.num_positions(), [""] * plant.num_velocities()
     for i in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(i))
-        kinds = _KINDS.get(joint.type_name())
+        kinds = _joint_kinds(joint, base_joints)
         if kinds is None:
             raise ValueError(f"joint '{joint.name()}' of type '{joint.type_name()}': no channel kinds known")
         for k, kind in enumerate(kinds[0]):
@@ -126,8 +136,9 @@ def channel_kinds(plant):
     return q_kinds, v_kinds
 
 
-def channel_noise_std(plant, cfg: StateSensorConfig):
-    """(sigma_q (nq), sigma_v (nv)) from the joint types, or cfg's per-channel lists."""
+def channel_noise_std(plant, cfg: StateSensorConfig, base_joints=()):
+    """(sigma_q (nq), sigma_v (nv)) from the joint types (channel_kinds), or cfg's
+    per-channel lists."""
     nq, nv = plant.num_positions(), plant.num_velocities()
     for key in ("attitude_std", "position_std", "joint_angle_std", "angular_rate_std", "linear_rate_std", "joint_rate_std"):
         value = getattr(cfg, key)
@@ -136,7 +147,7 @@ def channel_noise_std(plant, cfg: StateSensorConfig):
     sigma_q, sigma_v = np.zeros(nq), np.zeros(nv)
     for i in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(i))
-        kinds = _KINDS.get(joint.type_name())
+        kinds = _joint_kinds(joint, base_joints)
         if kinds is None:
             raise ValueError(
                 f"joint '{joint.name()}' of type '{joint.type_name()}': no sensor noise kinds known; "
@@ -186,16 +197,17 @@ class AttitudeAwareNoise(LeafSystem):
 
 
 class StateSensors(Diagram):
-    """The sensor block for `plant` (finalized); ports in the module docstring."""
+    """The sensor block for `plant` (finalized); ports in the module docstring.
+    base_joints: the joints of a planar vehicle base (their revolute heading is an attitude)."""
 
-    def __init__(self, plant, cfg: StateSensorConfig | None = None):
+    def __init__(self, plant, cfg: StateSensorConfig | None = None, base_joints=()):
         super().__init__()
         cfg = StateSensorConfig() if cfg is None else cfg
         nq, nv = plant.num_positions(), plant.num_velocities()
         n = nq + nv
         self.position_names = list(plant.GetPositionNames())
         self.velocity_names = list(plant.GetVelocityNames())
-        self.sigma_q, self.sigma_v = channel_noise_std(plant, cfg)
+        self.sigma_q, self.sigma_v = channel_noise_std(plant, cfg, base_joints)
         starts = quaternion_starts(plant)
         if not (cfg.sample_period > 0 and math.isfinite(cfg.sample_period)):
             raise ValueError(f"sensors.sample_period must be > 0, got {cfg.sample_period!r}")

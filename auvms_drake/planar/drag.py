@@ -27,13 +27,13 @@ import types
 import numpy as np
 
 from auvms_drake.planar.kinematics import ANGLE_JACOBIAN, RigidBodyParams
-from auvms_drake.scenario import HydrodynamicDragConfig
+from auvms_drake.planar.parameters import PlanarDrag
 
 # Which absolute angles a_j each generalized coordinate turns (from ANGLE_JACOBIAN).
 _ANGLES_OF = {coord: [j for j in range(3) if ANGLE_JACOBIAN[j, coord]] for coord in range(2, 5)}
 
 
-def hull_damping_wrench_B(nu_r, cfg: HydrodynamicDragConfig, abs_=np.abs):
+def hull_damping_wrench_B(nu_r, cfg: PlanarDrag, abs_=np.abs):
     """[X, Y, N]_B (N, N, N m) from the hull's relative body velocity nu_r = [u, v, r]."""
     u, v, r = nu_r
     X = -(cfg.Xu * u + cfg.Xuu * abs_(u) * u)
@@ -42,7 +42,7 @@ def hull_damping_wrench_B(nu_r, cfg: HydrodynamicDragConfig, abs_=np.abs):
     return X, Y, N
 
 
-def drag_generalized_force(q, v, current_W, cfg: HydrodynamicDragConfig, params: RigidBodyParams, ops=np):
+def drag_generalized_force(q, v, current_W, cfg: PlanarDrag, params: RigidBodyParams, ops=np):
     """Generalized drag force (5,) for one state.
 
     `ops` supplies cos, sin and abs: numpy (floats, arrays or symbolic Expressions) by

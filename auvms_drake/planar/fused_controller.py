@@ -27,10 +27,10 @@ update, as the plant-side holds are latched at t = 0 for the blocks.
 from __future__ import annotations
 
 from pydrake.common.containers import namedview
-from pydrake.systems.framework import LeafSystem
 
 from auvms_drake.control.control_law import law_gains, task_force
 from auvms_drake.control.disturbance_estimator import estimate, upsilon_update
+from auvms_drake.control.fused_sample import FusedSample
 from auvms_drake.control.fuzzy_pid import fuzzy_feedback, fuzzy_integral_update, fuzzy_output
 from auvms_drake.control.pid import pid_feedback, pid_integral_update, task_errors
 from auvms_drake.planar.redundancy import split_task_force
@@ -42,28 +42,24 @@ FusedState = namedview(
 )
 
 
-class FusedController(LeafSystem):
-    def __init__(self, law, model, trajectory, scenario, initial_estimate):
-        super().__init__()
-        c = scenario.controller
+class FusedController(FusedSample):
+    """law: 'proposed', 'nl-pid' or 'l-pid'; model: the planar NominalModel; trajectory: the
+    2-axis path; c: the controller branch (per-axis gains sized to 2); period: s; q_nominal:
+    the posture [psi, th1, th2] to hold; posture: (kp, kd, ki, integral_limit) on it;
+    initial_estimate: the estimator's initial value (2)."""
+
+    def __init__(self, law, model, trajectory, c, period, q_nominal, posture, initial_estimate):
+        x0 = FusedState.Zero()
+        if c.estimator.enabled:
+            x0.upsilon_x, x0.upsilon_y = (float(u) for u in initial_estimate)
+        super().__init__(period, x0[:], (3, 2, 6))
         self.law, self.model, self.trajectory = law, model, trajectory
-        self._h = scenario.control_period
-        ns = c.null_space
-        init = scenario.initial
-        self._q_nominal = [init.psi, init.th1, init.th2]
-        self._kp, self._kd, self._ki, self._posture_limit = list(ns.kp), list(ns.kd), list(ns.ki), ns.integral_limit
+        self._q_nominal = [float(x) for x in q_nominal]
+        kp, kd, ki, self._posture_limit = posture
+        self._kp, self._kd, self._ki = list(kp), list(kd), list(ki)
         self._fuzzy, self._pid, self._Kc, self._Lambda, self._estimator, self._gamma, self._kappa = law_gains(c, law)
         self._q = self.DeclareVectorInputPort("q_measured", 5)
         self._v = self.DeclareVectorInputPort("v_measured", 5)
-        x0 = FusedState.Zero()
-        if self._estimator:
-            x0.upsilon_x, x0.upsilon_y = (float(u) for u in initial_estimate)
-        self._state = self.DeclareDiscreteState(x0[:])
-        self._held = [self.DeclareDiscreteState(n) for n in (3, 2, 6)]
-        for name, group in zip(("body_wrench_B", "joint_torques", "diagnostics"), self._held):
-            self.DeclareStateOutputPort(name, group)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self._update)
-        self.DeclareInitializationDiscreteUpdateEvent(self._latch_outputs)
 
     def _sample(self, context):
         """(wrench, torques, diagnostics, next state) of one sample, in the block
@@ -92,16 +88,3 @@ class FusedController(LeafSystem):
         )
         next_state = posture_integral_update(posture, q, self._q_nominal, self._h, self._posture_limit) + next_integral + next_upsilon
         return wrench, torques, [*tau_ct, *S, *tau_dis], next_state
-
-    def _write_outputs(self, discrete_state, outputs):
-        for group, value in zip(self._held, outputs):
-            discrete_state.set_value(group, value)
-
-    def _update(self, context, discrete_state):
-        *outputs, next_state = self._sample(context)
-        self._write_outputs(discrete_state, outputs)
-        discrete_state.set_value(self._state, next_state)
-
-    def _latch_outputs(self, context, discrete_state):
-        # u_0 on the outputs from the start; the controller's own state moves only at samples.
-        self._write_outputs(discrete_state, self._sample(context)[:3])

@@ -13,12 +13,13 @@ complement solve of (M + K) v' = rhs. Tests hold it equal to the general laws
 `drag_generalized_force` + `added_mass_force` (1e-10), which are used when the links carry
 added mass. The fast path costs 4.9 us per call in `timeit`, the general laws 70 us (the
 paper case, same state); `scripts/bench_plant.py` measures the whole run. The scenario's
-`water.implementation` "general" or "fused" replaces this block by the general water
-systems of auvms_drake.water (planar/general_water.py), tested equal (tests/test_planar_water.py).
+`water.implementation` "separate" or "fused" replaces this block by the general water
+systems of auvms_drake.water, tested equal (tests/test_planar_water.py).
 
 Block `Hydrodynamics` (Python LeafSystem, direct feedthrough):
     input  state (10)             plant [q; v]: m, rad, m/s, rad/s
-    input  current_W (2)          water velocity in W, m/s (constant between samples)
+    input  current_W (3)          water velocity in W, m/s (constant between samples; its
+                                  vertical component does not act in the plane)
     input  tau_applied (5)        every non-hydrodynamic generalized force: thrusters,
                                   joint motors, friction, disturbance (N, N m)
     output generalized_force (5)  drag + added-mass force on [x, y, psi, th1, th2]
@@ -34,7 +35,7 @@ from pydrake.systems.framework import LeafSystem
 from auvms_drake.planar.added_mass import added_mass_force
 from auvms_drake.planar.drag import SCALAR_OPS, drag_generalized_force
 from auvms_drake.planar.kinematics import RigidBodyParams
-from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig
+from auvms_drake.planar.parameters import PlanarAddedMass, PlanarDrag
 
 _cos, _sin = math.cos, math.sin
 
@@ -102,10 +103,10 @@ class HullAddedMassFastPath:
     the arithmetic itself in CPython (scripts/bench_plant.py measures the whole run).
     """
 
-    def __init__(self, drag: HydrodynamicDragConfig | None, hull_added, params: RigidBodyParams):
+    def __init__(self, drag: PlanarDrag | None, hull_added, params: RigidBodyParams):
         p = params
         self.drag = drag is not None
-        d = drag or HydrodynamicDragConfig(link1=[0, 0, 0], link2=[0, 0, 0])
+        d = drag or PlanarDrag()
         self.hull = (d.Xu, d.Xuu, d.Yv, d.Yvv, d.Yr, d.Yrr, d.Nv, d.Nvv, d.Nr, d.Nrr)
         self.link1 = tuple(float(c) for c in d.link1)
         self.link2 = tuple(float(c) for c in d.link2)
@@ -256,7 +257,7 @@ def assemble_mass_matrix(A00, A01, A11, B0, B1, D):
 class Hydrodynamics(LeafSystem):
     """Drag and exact added mass; see the module docstring for the ports."""
 
-    def __init__(self, drag: HydrodynamicDragConfig, added_mass: AddedMassConfig, params: RigidBodyParams):
+    def __init__(self, drag: PlanarDrag, added_mass: PlanarAddedMass, params: RigidBodyParams):
         super().__init__()
         self._drag = drag if drag.enabled else None
         self._bodies = {}
@@ -272,7 +273,7 @@ class Hydrodynamics(LeafSystem):
         if set(self._bodies) <= {"hull"}:
             self._fast = HullAddedMassFastPath(self._drag, self._bodies.get("hull", (0.0, 0.0, 0.0)), params)
         self._state = self.DeclareVectorInputPort("state", 10)
-        self._current = self.DeclareVectorInputPort("current_W", 2)
+        self._current = self.DeclareVectorInputPort("current_W", 3)
         self._tau_applied = self.DeclareVectorInputPort("tau_applied", 5)
         # A pure function of the inputs: no other change in the context invalidates it.
         self.DeclareVectorOutputPort(
@@ -281,7 +282,7 @@ class Hydrodynamics(LeafSystem):
 
     def _calc(self, context, output):
         x = self._state.Eval(context).tolist()
-        current = self._current.Eval(context).tolist()
+        current = self._current.Eval(context).tolist()[:2]
         if self._bodies and self._fast is not None:  # the paper's case, at every stage
             output.SetFromVector(self._fast(x, current, self._tau_applied.Eval(context).tolist()))
             return

@@ -31,9 +31,9 @@ import math
 import numpy as np
 
 from auvms_drake.planar.hydrodynamics import HullAddedMassFastPath, assemble_mass_matrix, schur_factor, schur_solve
-from auvms_drake.planar.joint_friction import friction_torque
+from auvms_drake.physics.joint_friction import friction_torque
 from auvms_drake.planar.kinematics import RigidBodyParams
-from auvms_drake.scenario import AddedMassConfig, HydrodynamicDragConfig, JointFrictionConfig
+from auvms_drake.planar.parameters import PlanarAddedMass, PlanarDrag, PlanarFriction
 
 INERTIAL = ("m", "Iz", "m1", "m2", "Iz1", "Iz2")
 DRAG = ("Xu", "Xuu", "Yv", "Yvv", "Yr", "Yrr", "Nv", "Nvv", "Nr", "Nrr", "link1", "link2")
@@ -48,11 +48,11 @@ class NominalModel:
 
     params: RigidBodyParams
     hull_added: tuple
-    drag: HydrodynamicDragConfig | None
-    friction: JointFrictionConfig | None
+    drag: PlanarDrag | None
+    friction: PlanarFriction | None
 
     @classmethod
-    def from_plant(cls, params, drag_cfg, added_cfg: AddedMassConfig, friction_cfg, factor=1.0, factors=None):
+    def from_plant(cls, params, drag_cfg, added_cfg: PlanarAddedMass, friction_cfg, factor=1.0, factors=None):
         """Scales every dynamic parameter by `factor`, or by factors[name] where given."""
         factors = dict(factors or {})
         unknown = set(factors) - set(UNCERTAIN_PARAMETERS)

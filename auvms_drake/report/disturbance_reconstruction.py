@@ -8,9 +8,10 @@ so the quantity it estimates is defined along the true motion as
 
     tau_dis(t) = Lambda^(q) mu'' + eta^(q, v) - tau_ct(t)
 
-with Lambda^, eta^ the controller's nominal task model (task_space.task_terms) evaluated
-at the true state, mu'' the true end-effector acceleration and tau_ct the commanded task
-force (held over each control period). tau_dis lumps everything that the nominal model
+with Lambda^, eta^ the controller's nominal task model (the general one,
+control/general_task.GeneralTaskModel: for a run on the planar fast path the general model
+of the same scenario, equal to it to 1e-9 per sample) evaluated at the true state, mu'' the
+true tool acceleration and tau_ct the commanded task force (held over each control period). tau_dis lumps everything that the nominal model
 driven by the command does not explain: the external disturbance, the current, the
 parametric error, the actuators' lags and limits, the body wrench held in the body frame
 while the hull turns, and the null-space force's leak through the model error.
@@ -24,43 +25,19 @@ the interval mean of tau_dis to O(h^2). Differencing mu' across an interval, nev
 across a sample, keeps the jump of mu'' at each sample (the command changes there) out
 of the result; a central difference over two intervals would smear it.
 
-Log layout (simulate.timeseries): the held signals tau_ct, feedback and tau_dis_hat in
+Log layout (simulation/series.py): the held signals tau_ct, feedback and tau_dis_hat in
 row k + 1 are those computed at t_k and in effect over [t_k, t_k+1] (a logger samples a
 held value just before the hold updates); row 0 repeats row 1. `reconstruct` returns its
 result in the same layout, so row k of tau_dis compares with row k of tau_dis_hat.
 
-Pure numerics (numpy and the nominal model); no Drake systems. `reconstruct_general` does the
-same for any AUVMS with the general task model (a second MultibodyPlant, evaluated only).
+Numerics on the nominal model (a second MultibodyPlant, evaluated only); no Drake systems.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-
-from auvms_drake.planar.task_space import NominalModel, task_terms
-
-_ZERO3 = (0.0, 0.0, 0.0)
-
-
-def task_velocity_and_model(model: NominalModel, q, v):
-    """(mu' (2,), Lambda^ (2, 2), eta^ (2,)) of the nominal model at one state."""
-    terms = task_terms(model, q, v, _ZERO3, _ZERO3, _ZERO3)
-    return np.asarray(terms.mu_dot), terms.Lambda, np.asarray(terms.eta)
-
-
-def task_velocity(q, v, params) -> np.ndarray:
-    """mu' = J(q) v (n, 2) for rows of q, v: the end effector's velocity in W."""
-    a0 = q[:, 2]
-    a1 = a0 + q[:, 3]
-    a2 = a1 + q[:, 4]
-    w0 = v[:, 2]
-    w1 = w0 + v[:, 3]
-    w2 = w1 + v[:, 4]
-    terms = [(params.Lv, a0, w0), (params.L1, a1, w1), (params.L2, a2, w2)]
-    return np.column_stack([
-        v[:, 0] - sum(L * np.sin(a) * w for L, a, w in terms),
-        v[:, 1] + sum(L * np.cos(a) * w for L, a, w in terms),
-    ])
 
 
 def _checked_log(t, q, v, tau_ct):
@@ -75,30 +52,11 @@ def _checked_log(t, q, v, tau_ct):
     return t, q, v, tau_ct, h
 
 
-def reconstruct(t, q, v, tau_ct, model: NominalModel) -> np.ndarray:
-    """tau_dis (N, one row per sample, held-signal layout; see the module docstring).
-
-    t (n,), q and v (n, 5): the true state logged every control period; tau_ct (n, 2):
-    the logged command (row k + 1 in effect over [t_k, t_k+1]).
-    """
-    t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
-    n = len(t)
-    mu_dot = task_velocity(q, v, model.params)
-    q_mid = 0.5 * (q[1:] + q[:-1])
-    v_mid = 0.5 * (v[1:] + v[:-1])
-    out = np.empty((n, 2))
-    for k in range(n - 1):
-        _, Lambda, eta = task_velocity_and_model(model, q_mid[k].tolist(), v_mid[k].tolist())
-        out[k + 1] = Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + eta - tau_ct[k + 1]
-    out[0] = out[1]
-    return out
-
-
-def reconstruct_general(t, q, v, tau_ct, model) -> np.ndarray:
-    """tau_dis of a run of any AUVMS (a 3-D vehicle), as `reconstruct` with the controller's
-    general task model (control/general_task.GeneralTaskModel): mu'_k = J(q_k) v_k and
-    Lambda^, eta^ at the interval's mid state, whose quaternions are renormalised. Same
-    layout and arguments as `reconstruct`, with q (n, nq), v (n, nv), tau_ct (n, m)."""
+def reconstruct(t, q, v, tau_ct, model) -> np.ndarray:
+    """tau_dis (one row per sample, the held-signal layout of the module docstring) of a run:
+    t (n,), q (n, nq) and v (n, nv) the true state logged every control period, tau_ct (n, m)
+    the logged command; model the general task model. mu'_k = J(q_k) v_k, and Lambda^, eta^ at
+    the interval's mid state, whose quaternions are renormalised."""
     t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
     n = len(t)
     integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
@@ -118,15 +76,27 @@ def reconstruct_general(t, q, v, tau_ct, model) -> np.ndarray:
     return out
 
 
-def model_for(scenario, params=None) -> NominalModel:
-    """The controller's nominal model of a scenario (as controllers.make_controller builds it)."""
-    from auvms_drake.planar.kinematics import RigidBodyParams
+def reconstruction_model(sim):
+    """The general task model of a run's controller (built for the scenario when the run used
+    the planar fast path, whose model it equals to 1e-9 per sample)."""
+    from auvms_drake.control.general_task import GeneralTaskModel
 
-    c = scenario.controller
-    return NominalModel.from_plant(
-        params if params is not None else RigidBodyParams(), scenario.drag, scenario.added_mass,
-        scenario.joint_friction, c.uncertainty, c.uncertainty_factors,
-    )
+    model = sim.control.model
+    if isinstance(model, GeneralTaskModel):
+        return model
+    from auvms_drake.simulation.controller import general_task_model
+
+    return general_task_model(sim.scenario, sim.station, sim.control.axes)
 
 
-__all__ = ["reconstruct", "reconstruct_general", "task_velocity", "task_velocity_and_model", "model_for"]
+def with_true_disturbance(sim, series) -> dict:
+    """The series with `tau_dis`, the true lumped task-space disturbance the estimator
+    estimates, when a controller ran and the log samples every control period; else as they are."""
+    scenario = sim.scenario
+    if sim.control is None or not math.isclose(scenario.log_period, scenario.controller.period):
+        return series
+    tau_dis = reconstruct(series["t"], series["q"], series["v"], series["tau_ct"], reconstruction_model(sim))
+    return {**series, "tau_dis": tau_dis}
+
+
+__all__ = ["reconstruct", "reconstruction_model", "with_true_disturbance"]

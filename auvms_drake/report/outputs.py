@@ -262,89 +262,15 @@ def write_json(path, data):
     write_atomically(path, lambda f: f.write(text))
 
 
-# Each channel of timeseries.npz and its columns in timeseries.csv, unit last in each
-# name (m, rad, m_per_s, rad_per_s, N, Nm; 'unitless' for a ratio). Order: the paper's
-# q = [x, y, psi, th1, th2], then what acts on the plant, then the controller's signals.
-_STATE = ("x", "y", "psi", "th1", "th2")
-_STATE_UNITS = ("m", "m", "rad", "rad", "rad")
-_RATE_UNITS = ("m_per_s", "m_per_s", "rad_per_s", "rad_per_s", "rad_per_s")
-COLUMNS = {
-    "t": ["t_s"],
-    "q": [f"{n}_{u}" for n, u in zip(_STATE, _STATE_UNITS)],
-    "v": [f"{n}dot_{u}" for n, u in zip(_STATE, _RATE_UNITS)],
-    "q_measured": [f"{n}_meas_{u}" for n, u in zip(_STATE, _STATE_UNITS)],
-    "v_measured": [f"{n}dot_meas_{u}" for n, u in zip(_STATE, _RATE_UNITS)],
-    "ee": ["ee_x_m", "ee_y_m"],
-    "ee_desired": ["ee_x_desired_m", "ee_y_desired_m"],
-    "thrust": ["thrust_1_N", "thrust_2_N", "thrust_3_N", "thrust_4_N"],
-    "saturation_scale": ["saturation_scale_unitless"],
-    "joint_torque": ["joint_torque_th1_Nm", "joint_torque_th2_Nm"],
-    "current": ["current_x_m_per_s", "current_y_m_per_s"],
-    "tau_ct": ["tau_ct_x_N", "tau_ct_y_N"],
-    "feedback": ["feedback_x", "feedback_y"],  # + the law's unit, FEEDBACK_UNITS
-    "tau_dis_hat": ["tau_dis_hat_x_N", "tau_dis_hat_y_N"],
-    "tau_dis": ["tau_dis_x_N", "tau_dis_y_N"],
-}
-# The feedback S has the unit of what it stands for in each law (docs/control.md 4, 6):
-# the fuzzy S_PID a sliding velocity, the NL-PID's chi an acceleration, the L-PID's a force.
-FEEDBACK_UNITS = {"proposed": "m_per_s", "nl-pid": "m_per_s2", "l-pid": "N"}
-# What each channel is; docs/modeling.md and docs/control.md give the equations.
-DESCRIPTIONS = {
-    "t": "sample time",
-    "q": "true generalized position [x, y, psi, th1, th2]",
-    "v": "true generalized velocity",
-    "q_measured": "measured position (sensor lag and noise)",
-    "v_measured": "measured velocity (sensor lag and noise)",
-    "ee": "end-effector position in W (forward kinematics of the true q)",
-    "ee_desired": "desired end-effector position mu_d",
-    "thrust": "each thruster's force, after the allocator's limit and the thruster lag",
-    "saturation_scale": "allocator scale (1: no thrust limit active)",
-    "joint_torque": "torque the joint motors apply, after the torque limit and the motor lag",
-    "current": "current velocity in W",
-    "tau_ct": "commanded task force (held; row k + 1 in effect over [t_k, t_k+1])",
-    "feedback": "feedback signal S of the law (held, as tau_ct)",
-    "tau_dis_hat": "estimated lumped task-space disturbance (held, as tau_ct)",
-    "tau_dis": "true lumped task-space disturbance, reconstructed from the logged motion "
-               "(disturbance_reconstruction.py; same layout as tau_dis_hat)",
-}
-CSV_FORMAT = "%.9g"  # 9 significant digits: float64 round-trips to 5e-9 relative
-
-
-def csv_columns(name: str, width: int, controller: str | None = None) -> list[str]:
-    """The CSV column names of one series channel (ValueError for an unknown channel)."""
-    if name not in COLUMNS:
-        raise ValueError(f"timeseries channel '{name}' has no column names in outputs.COLUMNS")
-    names = COLUMNS[name]
-    if name == "feedback" and controller in FEEDBACK_UNITS:
-        names = [f"{n}_{FEEDBACK_UNITS[controller]}" for n in names]
-    if len(names) != width:
-        raise ValueError(f"timeseries channel '{name}' has {width} columns, outputs.COLUMNS names {len(names)}")
-    return names
-
-
-def write_timeseries(directory, series: dict, controller: str | None = None):
-    """timeseries.npz (arrays as named) and timeseries.csv: every channel of the npz, one
-    column per component, units in the names, 9 significant digits. `controller` names
-    the law (the unit of its feedback signal)."""
-    directory = pathlib.Path(directory)
-    order = [n for n in COLUMNS if n in series] + [n for n in series if n not in COLUMNS]
-    header, columns = [], []
-    for name in order:
-        arr = np.asarray(series[name], dtype=float)
-        arr = arr.reshape(len(arr), -1)
-        header += csv_columns(name, arr.shape[1], controller)
-        columns.append(arr)
-    np.savez(directory / "timeseries.npz", **series)
-    np.savetxt(directory / "timeseries.csv", np.hstack(columns), fmt=CSV_FORMAT, delimiter=",",
-               header=",".join(header), comments="")
-
-
-def write_named_timeseries(directory, series: dict, columns: dict):
+def write_timeseries(directory, series: dict, columns: dict | None = None):
     """timeseries.npz (every array of `series`, name arrays included) and timeseries.csv (the
-    time series that `columns` names, {channel: [column names]}, one column per component,
-    in that order), 9 significant digits, for series whose names come from the plant (a 3-D
-    vehicle run) rather than from `COLUMNS`."""
+    time series that `columns` names, {channel: [column names]}, default
+    simulation/series.series_columns: one column per component, unit last, in that order),
+    9 significant digits."""
+    from auvms_drake.simulation.series import CSV_FORMAT, series_columns
+
     directory = pathlib.Path(directory)
+    columns = series_columns(series) if columns is None else columns
     header, blocks = [], []
     for name, names in columns.items():
         arr = np.asarray(series[name], dtype=float)
@@ -353,6 +279,6 @@ def write_named_timeseries(directory, series: dict, columns: dict):
             raise ValueError(f"timeseries channel '{name}' has {arr.shape[1]} columns, {len(names)} names given")
         header += names
         blocks.append(arr)
-    np.savez(directory / "timeseries.npz", **series)
-    np.savetxt(directory / "timeseries.csv", np.hstack(blocks), fmt=CSV_FORMAT, delimiter=",",
-               header=",".join(header), comments="")
+    write_atomically(directory / "timeseries.npz", lambda f: np.savez(f, **series), binary=True)
+    write_atomically(directory / "timeseries.csv", lambda f: np.savetxt(f, np.hstack(blocks), fmt=CSV_FORMAT, delimiter=",",
+                                                                         header=",".join(header), comments=""))

@@ -1,33 +1,19 @@
-# The BlueROV2 Heavy + arm with the 6-axis pose task (issue 11, item 1's option): the tool
-# point follows the 3-D study's path (as bluerov2_heavy_alpha) while the tool frame holds
-# its initial orientation, every effect on (Gauss-Markov current, the 2 N / 1 N push and
-# 0.05 N m yaw moment, 20 % model error, sensor lag and noise, thruster lag and limits).
-# Axes [x, y, z, rx, ry, rz]: the tool point (m) and the tool frame's orientation error, an
-# SO(3) rotation vector in W (rad); every per-axis gain lists six values. The position axes
-# take the position task's gains; the orientation axes' gains follow the rules of
-# docs/control.md 10.3 (Gamma 0.002 N m s/rad: every estimator rate within h x rate <= 0.5
-# at the start; L-PID k = 0.05 N m/rad: its ladder's largest k whose double is still
-# stable, a 6 dB gain margin). The
-# estimator is the plain disturbance observer (s_coupling 0): eq. (22)'s S term through the
-# 6-axis Lambda^-1 makes the pose loop diverge (docs/control.md 10.3).
+# The BlueROV2 Heavy + arm with the 6-axis pose task: the tool point follows the 3-D study's
+# path (as bluerov2_heavy_alpha) while the tool frame holds its initial orientation, every
+# effect on. Axes [x, y, z, rx, ry, rz]: the tool point (m) and the tool frame's orientation
+# error, an SO(3) rotation vector in W (rad). A single gain value stands for every axis; the
+# orientation axes' own values follow the rules of docs/control.md 10.3 (Gamma 0.002 N m
+# s/rad: every estimator rate within h x rate <= 0.5 at the start; L-PID k = 0.05 N m/rad:
+# its ladder's largest k whose double is still stable, a 6 dB gain margin). The estimator is
+# the plain disturbance observer (s_coupling 0): eq. (22)'s S term through the 6-axis
+# Lambda^-1 makes the pose loop diverge (docs/control.md 10.3).
 #   auvms table2 --scenario bluerov2_pose
-kind: vehicle3d
+extends: bluerov2_heavy_alpha
 name: bluerov2_pose
 controller:
   task: pose
-  Kc: [5.0, 5.0, 5.0, 5.0, 5.0, 5.0]
-  Lambda: [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]
   Gamma: [2.0, 2.0, 2.0, 0.002, 0.002, 0.002]
   estimator: {s_coupling: 0.0}
-  fuzzy:
-    Ke: [10.0, 10.0, 10.0, 10.0, 10.0, 10.0]
-    Kd: [3.3333333333333335, 3.3333333333333335, 3.3333333333333335, 3.3333333333333335, 3.3333333333333335, 3.3333333333333335]
-    K1: [0.3, 0.3, 0.3, 0.3, 0.3, 0.3]
-    K2: [0.9, 0.9, 0.9, 0.9, 0.9, 0.9]
-  nlpid:
-    KP: [3.4, 3.4, 3.4, 3.4, 3.4, 3.4]
-    KI: [4.0, 4.0, 4.0, 4.0, 4.0, 4.0]
-    KD: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
   lpid:
     KP: [200.0, 200.0, 200.0, 0.05, 0.05, 0.05]
     KI: [200.0, 200.0, 200.0, 0.05, 0.05, 0.05]

@@ -83,9 +83,9 @@ def _one_line(e: BaseException) -> str:
 
 def run_one(spec: RunSpec) -> dict:
     """Runs one spec (in a worker process); returns its record, never raises."""
-    from auvms_drake.runner import simulate_run
-    from auvms_drake.scenario_io import scenario_from_yaml
-    from auvms_drake.simulate import SimulationDiverged
+    from auvms_drake.errors import SimulationDiverged
+    from auvms_drake.scenario import scenario_from_yaml
+    from auvms_drake.simulation.run import simulate_run
 
     record = {"run_id": spec.run_id, "controller": spec.controller, "labels": spec.labels}
     start = time.perf_counter()

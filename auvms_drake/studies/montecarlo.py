@@ -2,8 +2,8 @@
 
 The distributions are the scenario's `montecarlo` branch (scenario.MonteCarloConfig). Draw
 i uses numpy's generator seeded [scenario.seed, 7, i] (7 names this stream), in a fixed
-order: one model factor per uncertain parameter (task_space.UNCERTAIN_PARAMETERS), current
-speed, current direction, disturbance scale, run seed. So draw i depends on (seed, i) alone,
+order: one model factor per uncertain parameter of the controller's task model
+(scenario.uncertain_names), current speed, current direction, disturbance scale, run seed. So draw i depends on (seed, i) alone,
 whatever the batch size, the number of workers or the controllers, and a longer batch
 extends a shorter one (`auvms montecarlo --runs 200 --resume` on a 100-draw batch runs
 draws 100-199 and keeps the first 100 records as they are).
@@ -23,15 +23,15 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, read_manifest, record_metric
 from auvms_drake.control.controller_names import CONTROLLERS
-from auvms_drake.report.figures import save_figure
+from auvms_drake.control.task_axes import ordered
+from auvms_drake.errors import ScenarioError
 from auvms_drake.report.outputs import write_atomically
-from auvms_drake.scenario import MonteCarloConfig, Scenario
-from auvms_drake.scenario_io import ScenarioError, dump_scenario, scenario_kind, validate
-from auvms_drake.studies.statistics import moving_rms, paired, summarize
-from auvms_drake.studies.ranking import TASK_AXES
-from auvms_drake.planar.task_space import UNCERTAIN_PARAMETERS
+from auvms_drake.report.plotting import moving_rms, save_figure
+from auvms_drake.scenario import dump_scenario, uncertain_names, validate
+from auvms_drake.scenario.tree import MonteCarloConfig, Scenario, Wrench
+from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, read_manifest, record_metric
+from auvms_drake.studies.statistics import paired, summarize
 
 STREAM = 7
 # (label, metrics group, axis or None, metric): what the summary reports.
@@ -62,7 +62,7 @@ def _axes_of(records) -> tuple:
     for r in records:
         tracking = (r.get("metrics") or {}).get("tracking")
         if tracking:
-            return tuple(sorted(tracking, key=lambda a: TASK_AXES.index(a) if a in TASK_AXES else len(TASK_AXES)))
+            return ordered(tracking)
     return ("x", "y")
 
 
@@ -74,17 +74,6 @@ def _sample(dist, rng) -> float:
                 return float(x)
         raise ScenarioError(f"montecarlo: N({dist.mean}, {dist.std}) almost never falls in [{dist.low}, {dist.high}]")
     return float(rng.uniform(dist.low, dist.high)) if dist.high > dist.low else float(dist.low)
-
-
-def uncertain_names(scenario) -> tuple[str, ...]:
-    """What gets its own model factor: the planar model's parameters
-    (task_space.UNCERTAIN_PARAMETERS), or a 3-D vehicle's uncertainty categories
-    (control/nominal_plant.UNCERTAINTY_CATEGORIES)."""
-    if scenario_kind(scenario) == "vehicle3d":
-        from auvms_drake.control.nominal_plant import UNCERTAINTY_CATEGORIES
-
-        return UNCERTAINTY_CATEGORIES
-    return UNCERTAIN_PARAMETERS
 
 
 def draw(scenario: Scenario, index: int) -> dict:
@@ -107,14 +96,15 @@ def apply_draw(scenario: Scenario, d: dict) -> Scenario:
     s = copy.deepcopy(scenario)
     s.controller.uncertainty_factors = dict(d["uncertainty_factors"])
     angle = math.radians(d["current_direction_deg"])
-    velocity = [d["current_speed"] * math.cos(angle), d["current_speed"] * math.sin(angle)]
-    constant = hasattr(s.current, "velocity_W")  # ConstantCurrent(3D); else Gauss-Markov
-    if scenario_kind(s) == "vehicle3d":
-        # The horizontal current is drawn; its vertical component is kept as given.
-        velocity.append((s.current.velocity_W if constant else s.current.mean_W)[2])
-        s.disturbance.wrench = [d["disturbance_scale"] * c for c in s.disturbance.wrench]
-    else:
-        s.disturbance.constant = [d["disturbance_scale"] * c for c in s.disturbance.constant]
+    constant = hasattr(s.current, "velocity_W")  # ConstantCurrent; else Gauss-Markov
+    # The horizontal current is drawn; its vertical component is kept as given.
+    velocity = [d["current_speed"] * math.cos(angle), d["current_speed"] * math.sin(angle),
+                (s.current.velocity_W if constant else s.current.mean_W)[2]]
+    for entry in s.disturbances:  # every disturbance's constant part is scaled
+        if isinstance(entry, Wrench):
+            entry.wrench = [d["disturbance_scale"] * c for c in entry.wrench]
+        else:
+            entry.constant = [d["disturbance_scale"] * c for c in entry.constant]
     if constant:
         s.current.velocity_W = velocity
     else:  # Gauss-Markov: keep its dynamics, draw its mean
@@ -318,7 +308,7 @@ def write_summary(records, out, scenario: Scenario | None = None) -> list[pathli
 def figures(records, out) -> list[pathlib.Path]:
     import matplotlib.pyplot as plt
 
-    from auvms_drake.report.figures import COLORS, log_bottom
+    from auvms_drake.report.plotting import COLORS, log_bottom
 
     out = pathlib.Path(out)
     controllers = controllers_of(records)

@@ -4,28 +4,13 @@ A ranking is a list of groups, best (smallest error) first; controllers in one g
 tied: within `rel_tol` of the group's best value (relative), so a difference that the
 table's four significant digits cannot show is not called a win. Pure functions of
 {controller: {axis: {metric: value}}}, the shape of `tracking_metrics` per controller and
-of runner.PAPER_TABLE2.
+of vehicles/paper_auvms.TABLE2.
 """
 
 from __future__ import annotations
 
 import math
 
-AXES = ("x", "y")  # the planar task's (and the paper's Table 2)
-# Names of the task axes, in order: the planar task is (x, y), the 3-D point task (x, y, z),
-# the pose task adds the orientation error's components (rx, ry, rz).
-TASK_AXES = ("x", "y", "z", "rx", "ry", "rz")
-
-
-def error_unit(k: int) -> str:
-    """The printed unit of task axis k's error (x 1000): mm on a position axis, mrad on the
-    pose task's rotational axes rx, ry, rz (k >= 3)."""
-    return "mm" if k < 3 else "mrad"
-
-
-def force_unit(k: int) -> str:
-    """The unit of task axis k's force: N, or N m on a rotational axis."""
-    return "N" if k < 3 else "N m"
 METRICS = ("max_error", "rms", "l2")
 METRIC_NAMES = {"max_error": "ME", "rms": "RMS", "l2": "L2"}
 DEFAULT_REL_TOL = 0.01
@@ -56,7 +41,7 @@ def rank(values: dict, rel_tol: float = DEFAULT_REL_TOL) -> list[list[str]]:
 def rankings(results: dict, rel_tol: float = DEFAULT_REL_TOL) -> dict[str, list[list[str]]]:
     """{'x_max_error': rank(...), ..., 'y_l2': ...} over the controllers in results, for
     the axes the results have (x, y planar; x, y, z for a 3-D task), in their order."""
-    axes = list(next(iter(results.values()))) if results else list(AXES)
+    axes = list(next(iter(results.values()))) if results else []
     return {
         f"{axis}_{metric}": rank({name: float(r[axis][metric]) for name, r in results.items()}, rel_tol)
         for axis in axes for metric in METRICS
@@ -104,19 +89,3 @@ def comparison_lines(ours: dict, paper: dict, rel_tol: float = DEFAULT_REL_TOL) 
 
 # Where the ranking is explained: the Gamma study (sweep gamma_wide, seeds, estimator rate).
 ANALYSIS = "docs/results.md, section 6 (Table 2's ranking and the estimator gain Gamma)"
-
-
-def table2_ranking_lines(ours: dict, paper: dict, ours_after: dict | None, gamma, rel_tol: float = DEFAULT_REL_TOL) -> list[str]:
-    """The ranking section of table2.md: ours against the paper's per axis and metric, ours
-    from t = 5 s on when given, and where the analysis is."""
-    lines = ["", f"## Ranking (best first; '=' within {100 * rel_tol:g} % of the place's best)", "",
-             "Whole run, ours against the paper's Table 2:", ""]
-    lines += [f"- {line}" for line in comparison_lines(ours, paper, rel_tol)]
-    if ours_after:
-        lines += ["", "Ours from t = 5 s on:", ""]
-        for key, groups in rankings(ours_after, rel_tol).items():
-            axis, metric = key.split("_", 1)
-            lines.append(f"- {axis} {METRIC_NAMES[metric]} (t >= 5 s): {ranking_text(groups)}")
-    lines += ["", f"This run's estimator gain: controller.Gamma = {list(gamma)} kg/s. The ranking hinges on it; "
-              f"why, and at which Gamma the paper's order appears: {ANALYSIS}."]
-    return lines

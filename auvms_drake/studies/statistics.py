@@ -3,7 +3,6 @@
     summarize(x)            n, mean, std (ddof 1), 95 % confidence interval of the mean
     paired(a, b)            the same for d = a - b over common draws, plus P(a < b)
     t_quantile(p, df)       Student's t quantile, by bisection on the exact CDF
-    moving_rms(t, x, w)     trailing-window RMS, for readable plots of noisy error norms
 
 The confidence interval is mean +/- t_{0.975, n-1} std / sqrt(n): Student's t because a
 batch of 10 runs is not large enough for 1.96; for 100 runs the two differ by 1 %.
@@ -101,11 +100,3 @@ def paired(a, b, confidence: float = 0.95) -> dict:
     if d.size:
         out["fraction_a_lower"] = float(np.mean(d < 0))
     return out
-
-
-def moving_rms(t, x, window: float) -> np.ndarray:
-    """sqrt of the mean of x^2 over the trailing `window` seconds (fewer at the start)."""
-    x2 = np.concatenate([[0.0], np.cumsum(np.asarray(x) ** 2)])
-    start = np.searchsorted(t, t - window, side="left")
-    n = np.arange(1, len(t) + 1) - start
-    return np.sqrt((x2[1:] - x2[start]) / n)

@@ -2,8 +2,8 @@
 
 A parameter is `KEY=V1,V2,...` (YAML values; `[1, 2]` lists allowed) or `KEY=START:STOP:N`
 (N values, evenly spaced). A number given for a fixed-size list key fills every entry
-(`controller.Kc=5` sets Kc = [5, 5], both task axes), the rule of `--set` and YAML files
-(`scenario_io.broadcast_value`). Several parameters make a grid. Each grid point runs once
+(`controller.Kc=5` sets Kc = [5], 5 on every task axis), the rule of `--set` and YAML files
+(`scenario.broadcast_value`). Several parameters make a grid. Each grid point runs once
 per controller on the same scenario and seed.
 
 Presets reproduce the paper's sweeps (PAPER.md section 6), NL-PID against the proposed
@@ -29,12 +29,13 @@ import numpy as np
 from pydrake.common.yaml import yaml_load_data
 
 from auvms_drake.control.controller_names import TABLE_ORDER
-from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, record_metric
-from auvms_drake.report.figures import save_figure
-from auvms_drake.studies.statistics import moving_rms
+from auvms_drake.control.task_axes import ordered
+from auvms_drake.errors import ScenarioError
 from auvms_drake.report.outputs import write_atomically
-from auvms_drake.scenario import Scenario
-from auvms_drake.scenario_io import ScenarioError, apply_overrides, broadcast_value, dump_scenario
+from auvms_drake.report.plotting import moving_rms, save_figure
+from auvms_drake.scenario import apply_overrides, broadcast_value, dump_scenario
+from auvms_drake.scenario.tree import Scenario
+from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, record_metric
 
 PRESETS = {
     "kc": ["controller.Kc=5,10,20,30,40,50"],
@@ -102,8 +103,7 @@ def parse_param(text: str, scenario: Scenario) -> tuple[str, list]:
             raise ScenarioError(f"--param '{text}': values must be YAML scalars or [lists]") from None
     if not values or any(v is None for v in values):
         raise ScenarioError(f"--param '{text}': empty value")
-    task = getattr(scenario.controller, "task", None)
-    return key, [broadcast_value(key, v, type(scenario), task) for v in values]  # the rule of --set and YAML files
+    return key, [broadcast_value(key, v) for v in values]  # the rule of --set and YAML files
 
 
 def _yaml(value) -> str:
@@ -148,7 +148,7 @@ def _rows(records):
             for metric in METRICS:
                 row[f"{group}_{metric}"] = record_metric(r, group, metric)
         for metric in METRICS:
-            for axis in "xy":
+            for axis in ordered((r.get("metrics") or {}).get("tracking") or {}):
                 row[f"{axis}_{metric}"] = record_metric(r, "tracking", metric, axis)
         rows.append(row)
     return rows
@@ -208,7 +208,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
     parameter). mm; every grid point its own colour; legends below the axes."""
     import matplotlib.pyplot as plt
 
-    from auvms_drake.report.figures import BOLD, WINDOW, distinct_colors, log_bottom, log_if_decades, plain_log_ticks
+    from auvms_drake.report.plotting import BOLD, WINDOW, distinct_colors, log_bottom, log_if_decades, plain_log_ticks
 
     out = pathlib.Path(out)
     controllers = controllers_of(records)
@@ -264,7 +264,7 @@ def sweep_figures(records, out, params_keys) -> list[pathlib.Path]:
                 tag = ", ".join(f"{short(o)}={r['labels'][o]}" for o in others)
                 if (controller, tag) not in curves:
                     curves.append((controller, tag))
-    from auvms_drake.report.figures import COLORS
+    from auvms_drake.report.plotting import COLORS
 
     if others:
         curve_colors = distinct_colors(len(curves))

@@ -1,54 +1,24 @@
-"""Loading the shipped BlueROV2 Heavy + arm model, its default configuration, its trim.
+"""Static balance of a vehicle in water: the trim float that makes it neutral and level, and
+the joint torques that hold its arm (both for any MultibodyPlant and water.HydroBody list).
 
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
-    add_bluerov2_heavy_alpha(plant); plant.Finalize()
+    volume, p_BoT_B = level_trim(plant, q, bodies, rho, vehicle_body="bluerov2")
+    torques = hold_torques(plant, q, bodies, rho)
 
-The model (models/bluerov2_heavy_alpha.urdf) is found through models/package.xml
-(`package://auvms_drake/...`). Frames and numbers: auvms_drake/vehicle/bluerov2_heavy.py.
+Gravity from the plant, buoyancy rho V g (up, +z of W) at each body's centre of buoyancy.
 """
 
 from __future__ import annotations
 
-import pathlib
-
 import numpy as np
-from pydrake.math import RigidTransform
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.tree import BodyIndex
 
-from auvms_drake.vehicles import bluerov2_heavy as rov
 
-MODELS_DIR = pathlib.Path(__file__).resolve().parents[2] / "models"
-
-
-def add_bluerov2_heavy_alpha(plant):
-    """Parses the model into `plant` (not yet finalized); returns its model instance."""
-    package_xml = MODELS_DIR / "package.xml"
-    if not package_xml.is_file():
-        raise FileNotFoundError(
-            f"model package not found at {package_xml}; install auvms-drake from its source tree (pip install -e .)"
-        )
-    parser = Parser(plant)
-    parser.package_map().AddPackageXml(str(package_xml))
-    (instance,) = parser.AddModels(url=rov.MODEL_URL)
-    return instance
-
-
-def default_positions(plant, arm_positions=rov.DEFAULT_ARM_POSITIONS, p_WBo=(0.0, 0.0, 0.0)):
-    """q (nq) with the vehicle level at p_WBo and the arm at `arm_positions` (E, D, C, B)."""
-    context = plant.CreateDefaultContext()
-    vehicle = plant.GetBodyByName(rov.VEHICLE_BODY)
-    plant.SetFreeBodyPose(context, vehicle, RigidTransform(np.asarray(p_WBo, dtype=float)))
-    for name, angle in zip(rov.ARM_JOINTS, arm_positions):
-        plant.GetJointByName(name).set_angle(context, float(angle))
-    return plant.GetPositions(context)
-
-
-def level_trim(plant, q, bodies, rho=rov.WATER_DENSITY, g=None, vehicle_body=rov.VEHICLE_BODY):
+def level_trim(plant, q, bodies, rho, vehicle_body: str, g=None):
     """(volume m^3, p_BoT_B) of a massless float on the vehicle that makes the system
     neutral (buoyancy = weight) and free of roll/pitch moment about Bo at configuration q
-    with the vehicle level ([8.5]). `bodies`: the water.HydroBody list without the float;
-    `vehicle_body`: the body that carries the float (its frame B).
+    with the vehicle level (docs/vehicles/bluerov2_heavy_reach_alpha.md [8.5]). `bodies`: the
+    water.HydroBody list without the float; `vehicle_body`: the body that carries the float
+    (its frame B); rho: kg/m^3.
 
     Gravity and buoyancy are vertical in W; with B level they are along -z_B/+z_B, so the
     moment of a vertical force F at p_BoX_B about Bo is (y F, -x F, 0) and the float at
@@ -78,11 +48,12 @@ def level_trim(plant, q, bodies, rho=rov.WATER_DENSITY, g=None, vehicle_body=rov
     return F_t / (rho * g), np.array([x_t, y_t, 0.0])
 
 
-def hold_torques(plant, q, bodies, rho):
-    """Joint torques cancelling gravity + buoyancy on the arm joints at q (vehicle fixed).
+def hold_torques(plant, q, bodies, rho, selection=None):
+    """Joint torques cancelling gravity + buoyancy on the motor joints at q (vehicle fixed).
 
     Gravity from the plant; buoyancy as rho V g upward at each body's centre of buoyancy,
-    mapped through the translational Jacobian of that point (J' F)."""
+    mapped through the translational Jacobian of that point (J' F). selection: nv x k, the
+    motors' generalized directions (default: the plant's actuation matrix)."""
     from pydrake.multibody.tree import JacobianWrtVariable
 
     ctx = plant.CreateDefaultContext()
@@ -94,5 +65,6 @@ def hold_torques(plant, q, bodies, rho):
         frame = plant.GetBodyByName(b.body).body_frame()
         J = plant.CalcJacobianTranslationalVelocity(ctx, JacobianWrtVariable.kV, frame, np.asarray(b.p_BoBc_B, dtype=float), world, world)
         tau = tau + J.T @ (rho * b.volume * g)
-    # The actuation matrix B (nv x 4) selects the arm joints: B u = -tau on them.
-    return -(plant.MakeActuationMatrix().T @ tau)
+    # The selection B (nv x k) picks the motor joints: B u = -tau on them.
+    B = plant.MakeActuationMatrix() if selection is None else np.asarray(selection, dtype=float)
+    return -(B.T @ tau)

@@ -1,0 +1,55 @@
+"""Every output of one run, written into a folder (`auvms run` makes it a fresh one that
+becomes --out only when all is written; report/outputs.atomic_directory):
+
+    timeseries.npz   every logged array (simulation/series.py), with the name arrays
+                     (q_names, v_names, thruster_names, task_axes, ...) and the units
+    timeseries.csv   one column per component of every time series, named from those
+                     names with the unit last (x_m, th1_rad, t1_N, task_force_x_N, ...)
+    metrics.json     the summary (simulation/metrics.py) and its "units"
+    scenario.yaml    the resolved scenario (loads back to the same run)
+    recording.html   the Meshcat replay (report/recording.py), unless record=False
+    diagram.dot/.svg, overview.dot/.svg, controller.dot/.svg   the diagram graphs
+    fig_*.png        report/figures.py
+
+With a controller whose log samples every control period, the series gain `tau_dis`, the
+true lumped task-space disturbance reconstructed from the logged motion
+(disturbance_reconstruction.py), which the estimator figure and the CSV hold beside the
+estimate.
+"""
+
+from __future__ import annotations
+
+import pathlib
+
+from auvms_drake.report.disturbance_reconstruction import with_true_disturbance
+from auvms_drake.report.outputs import write_json, write_timeseries
+from auvms_drake.scenario import dump_scenario
+from auvms_drake.simulation.metrics import metric_units
+
+
+def write_run(directory, sim, series, metrics, record: bool = True, live=None) -> bool:
+    """Writes every output of the module docstring into `directory` (an existing, empty
+    folder); returns whether the SVG graphs could be made (Graphviz installed). live: a
+    live view, whose browser then gets the replay too."""
+    from auvms_drake.report.diagram_graph import render_graphs
+    from auvms_drake.report.figures import run_figures
+
+    directory = pathlib.Path(directory)
+    scenario = sim.scenario
+    series = with_true_disturbance(sim, series)
+    write_timeseries(directory, series)
+    write_json(directory / "metrics.json", {**metrics, "units": metric_units(metrics, series)})
+    (directory / "scenario.yaml").write_text(dump_scenario(scenario))
+    controller = metrics["controller"]
+    if record:
+        from auvms_drake.report.recording import recording_html
+
+        scene = live.scene if live is not None else None
+        (directory / "recording.html").write_text(recording_html(scenario, controller, series, scene=scene))
+    _, has_dot = render_graphs(sim.diagram, directory, sim.control.diagram if sim.control is not None else None)
+    label = "open loop" if controller == "none" else controller
+    run_figures(series, directory, controller, f"{scenario.name}, {label}", scenario)
+    return has_dot
+
+
+__all__ = ["write_run"]

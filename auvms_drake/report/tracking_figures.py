@@ -1,0 +1,219 @@
+"""Figures of the task: the control input and its roughness, the error norm and the error per
+axis, the tool's coordinates against the desired ones, and the disturbance estimator against
+the true lumped disturbance (cf. the paper's Figs. 8, 9 and 12). Each takes {controller:
+series} (one run, or a Table 2's overlay) and reads the task's axes from the series.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from auvms_drake.control.task_axes import error_unit, force_unit, is_rotational
+from auvms_drake.report.plotting import (
+    BOLD, MM, SMOOTH, WINDOW, color_of, faint, legend_below, log_bottom, moving_mean, moving_rms, plt, positive,
+    rate_rms, scale_for, strings,
+)
+
+
+def axes_of(series) -> list:
+    """The task's axis names (series["task_axes"])."""
+    return strings(series, "task_axes")
+
+
+def control_input_figure(runs: dict, title: str):
+    """||tau_ct|| (faint, with its 2 s moving RMS in bold) and the roughness of the
+    commands: 2 s moving RMS of ||d tau_ct / dt|| and of ||d thrust / dt||, log scale."""
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True, layout="constrained")
+    roughness = {1: [], 2: []}
+    # A pose task's moments (N m) are left out of the norms: the force axes' (N) only.
+    forces = slice(0, min(3, next(iter(runs.values()))["tau_ct"].shape[1]))
+    for name, s in runs.items():
+        t, c = s["t"], color_of(name)
+        norm = np.linalg.norm(s["tau_ct"][:, forces], axis=1)
+        faint(axes[0], t, norm, c)
+        axes[0].plot(t, moving_rms(t, norm, WINDOW), color=c, label=name, **BOLD)
+        late = t >= min(5.0, t[-1])
+        for k, key in ((1, "tau_ct"), (2, "thrust")):
+            if key not in s:
+                continue
+            rough = rate_rms(t, s[key][:, forces] if key == "tau_ct" else s[key])
+            roughness[k].append(rough)
+            axes[k].plot(t, rough, color=c, label=name, **BOLD)
+            axes[k].plot([], [], " ", label=f"  {name}: mean {np.mean(rough[late]):.3g} N/s after 5 s")
+    skip = int(np.searchsorted(next(iter(runs.values()))["t"], 1.0))  # the first second starts from rest
+    for k in (1, 2):
+        scale_for(axes[k], roughness[k], skip)
+    pose = next(iter(runs.values()))["tau_ct"].shape[1] > 3
+    axes[0].set_ylabel("||tau_ct|| (N" + ", force axes)" if pose else "||tau_ct|| (N)")
+    axes[0].set_title(f"task force command (faint: 100 Hz samples; bold: RMS over {WINDOW:g} s)", fontsize=9)
+    axes[1].set_ylabel("RMS ||d tau_ct/dt|| (N/s)")
+    axes[1].set_title(f"roughness of the task force command (RMS over {WINDOW:g} s; lower is smoother)", fontsize=9)
+    axes[2].set_ylabel("RMS ||d f/dt|| (N/s)")
+    axes[2].set_title(f"roughness of the thrusts (RMS over {WINDOW:g} s)", fontsize=9)
+    axes[2].set_xlabel("t (s)")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes[1:]:
+        handles, labels = ax.get_legend_handles_labels()
+        keep = [(h, lab) for h, lab in zip(handles, labels) if lab.startswith("  ")]
+        ax.legend([h for h, _ in keep], [lab.strip() for _, lab in keep], loc="upper left",
+                  bbox_to_anchor=(1.005, 1.0), fontsize=8, frameon=False, handlelength=0)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), frameon=False)
+    fig.suptitle(title)
+    return fig
+
+
+def error_norm_figure(runs: dict, title: str):
+    """||mu_d - mu|| in mm, log scale: 100 Hz samples faint, 2 s moving RMS bold. A pose
+    task (6 axes) gets two panels, the tool point's error (mm) and the orientation's (mrad):
+    one norm over metres and radians would mean nothing."""
+    m = next(iter(runs.values()))["ee"].shape[1]
+    groups = [(slice(0, min(m, 3)), "||mu_d - mu||" if m <= 3 else "||p_d - p_WT||", "mm")]
+    if m > 3:
+        groups.append((slice(3, m), "||phi error||", "mrad"))
+    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 4.5 * len(groups)), sharex=True, layout="constrained",
+                             squeeze=False)
+    for ax, (cols, label, unit) in zip(axes[:, 0], groups):
+        samples = []
+        for name, s in runs.items():
+            t, c = s["t"], color_of(name)
+            e = MM * np.linalg.norm(s["ee_desired"][:, cols] - s["ee"][:, cols], axis=1)
+            faint(ax, t, positive(e, 1e-4), c)
+            ax.semilogy(t, positive(moving_rms(t, e, WINDOW), 1e-4), color=c, label=name, **BOLD)
+            samples.append(e[t >= min(1.0, t[-1])])
+        log_bottom(ax, samples)
+        ax.set_ylabel(f"{label} ({unit}, log)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[0, 0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
+    fig.suptitle(title)
+    return fig
+
+
+def axis_error_figure(runs: dict, title: str):
+    """Per axis: |e| = |mu_d - mu| in mm, log scale: 100 Hz samples faint, 2 s moving
+    RMS bold."""
+    names = axes_of(next(iter(runs.values())))
+    height = 3.25 if len(names) <= 3 else 2.4
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, height * len(names)), sharex=True, layout="constrained")
+    for k, axis in enumerate(names):
+        ax = axes[k]
+        samples = []
+        for name, s in runs.items():
+            t, c = s["t"], color_of(name)
+            e = MM * np.abs(s["ee_desired"][:, k] - s["ee"][:, k])
+            faint(ax, t, positive(e, 1e-4), c)
+            ax.semilogy(t, positive(moving_rms(t, e, WINDOW), 1e-4), color=c, label=name, **BOLD)
+            samples.append(e[t >= min(1.0, t[-1])])
+        log_bottom(ax, samples, share=5.0)  # |e| of one axis dips to 0 at each crossing
+        ax.set_ylabel(f"|error {axis}| ({error_unit(axis)}, log)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
+    legend_below(fig, axes)
+    fig.suptitle(title)
+    return fig
+
+
+def estimator_figure(series, label: str, title: str):
+    """Per axis: the true lumped disturbance tau_dis (reconstructed, disturbance_
+    reconstruction.py; faint samples, moving mean over SMOOTH bold) and the estimate
+    tau^_dis; below, the 2 s moving RMS of the estimate's error against the smoothed
+    true value, per axis (log)."""
+    t = series["t"]
+    true, est = series["tau_dis"], series["tau_dis_hat"]
+    names = axes_of(series)[: true.shape[1]]
+    height = 2.85 if len(names) <= 3 else 2.3
+    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, height * (len(names) + 1)), sharex=True, layout="constrained")
+    smooth = moving_mean(t, true, SMOOTH)
+    late = t >= min(5.0, t[-1])
+    errors = []
+    for k, axis in enumerate(names):
+        ax = axes[k]
+        faint(ax, t, true[:, k], "0.5", alpha=0.3)
+        ax.plot(t, smooth[:, k], color="k", lw=1.1,
+                label=f"true tau_dis (reconstructed; faint: 100 Hz, bold: mean over {SMOOTH:g} s)")
+        ax.plot(t, est[:, k], color=color_of(label) or "tab:blue", lw=1.1, label=f"estimate tau^_dis ({label})")
+        both = np.concatenate([smooth[late, k], est[late, k]])
+        lo, hi = np.min(both), np.max(both)
+        pad = 0.3 * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
+        ax.set_ylabel(f"task {'moment' if is_rotational(axis) else 'force'} {axis} ({force_unit(axis)})")
+        ax.grid(True, alpha=0.3)
+        err = moving_rms(t, smooth[:, k] - est[:, k], WINDOW)
+        errors.append(err)
+        axes[-1].plot(t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink", "tab:gray")[k])
+        u = force_unit(axis)
+        ax.set_title(f"{axis}: mean after 5 s: true {np.mean(true[late, k]):.3g} {u}, estimate {np.mean(est[late, k]):.3g} {u} "
+                     f"(faint samples clipped to the view)", fontsize=9)
+    scale_for(axes[-1], errors)
+    axes[-1].set_ylabel("RMS of error (N" + (", N m" if len(names) > 3 else "") + ")")
+    axes[-1].set_xlabel("t (s)")
+    axes[-1].set_title(f"estimation error: tau_dis (mean over {SMOOTH:g} s) - tau^_dis, RMS over {WINDOW:g} s", fontsize=9)
+    axes[-1].grid(True, which="both", alpha=0.3)
+    axes[-1].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+    legend_below(fig, axes[:-1], ncol=1)
+    fig.suptitle(title)
+    return fig
+
+
+def estimator_error_figure(runs: dict, title: str):
+    """Per axis, the 2 s moving RMS of tau_dis (mean over SMOOTH) - tau^_dis of each run."""
+    names = axes_of(next(iter(runs.values())))
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 3 * len(names)), sharex=True, layout="constrained", squeeze=False)
+    axes = axes[:, 0]
+    errors = []
+    for k, axis in enumerate(names):
+        for name, s in runs.items():
+            if "tau_dis" not in s:
+                continue
+            err = moving_rms(s["t"], moving_mean(s["t"], s["tau_dis"][:, k], SMOOTH) - s["tau_dis_hat"][:, k], WINDOW)
+            errors.append(err)
+            axes[k].plot(s["t"], err, color=color_of(name), label=name, **BOLD)
+        axes[k].set_ylabel(f"RMS error {axis} ({force_unit(axis)})")
+        axes[k].grid(True, which="both", alpha=0.3)
+    for ax in axes:  # one scale for every axis, so they compare
+        scale_for(ax, errors)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(f"tau_dis (true, reconstructed, mean over {SMOOTH:g} s) - tau^_dis (estimate), RMS over {WINDOW:g} s",
+                      fontsize=9)
+    legend_below(fig, axes)
+    fig.suptitle(title)
+    return fig
+
+
+def task_space_figure(series, label: str, title: str):
+    """Per task axis: the tool's coordinate and the desired one, and the error (mm, mrad),
+    its start-up peak cut and noted when it dwarfs the rest (cf. the paper's Fig. 12)."""
+    t = series["t"]
+    names = axes_of(series)
+    err = series["ee_desired"] - series["ee"]
+    fig, ax = plt.subplots(len(names), 2, figsize=(11, 2.6 * len(names) + 0.8), sharex=True, layout="constrained", squeeze=False)
+    late = t >= min(5.0, t[-1])
+    for k, axis in enumerate(names):
+        unit, big = ("rad", "mrad") if is_rotational(axis) else ("m", "mm")
+        ax[k, 0].plot(t, series["ee"][:, k], color=color_of(label), lw=1.6, label=label)
+        ax[k, 0].plot(t, series["ee_desired"][:, k], "k--", lw=0.9, label="desired")
+        ax[k, 0].set_ylabel(f"{axis} ({unit})")
+        e = MM * err[:, k]
+        ax[k, 1].plot(t, e, color=color_of(label), lw=0.8)
+        lim = 1.2 * np.max(np.abs(e[late]))
+        if np.max(np.abs(e)) > lim > 0:
+            ax[k, 1].set_ylim(-lim, lim)
+            ax[k, 1].text(0.01, 0.97, f"start-up peak {np.max(np.abs(e)):.1f} {big} off scale", transform=ax[k, 1].transAxes,
+                          va="top", fontsize=8, color="0.3")
+        ax[k, 1].axhline(0, color="k", lw=0.5)
+        ax[k, 1].set_ylabel(f"error {axis} ({big})")
+        for a in ax[k]:
+            a.grid(True, alpha=0.3)
+    for a in ax[-1]:
+        a.set_xlabel("t (s)")
+    legend_below(fig, ax, ncol=2)
+    fig.suptitle(title)
+    return fig
+
+
+__all__ = ["control_input_figure", "error_norm_figure", "axis_error_figure", "task_space_figure",
+           "estimator_figure", "estimator_error_figure", "axes_of"]

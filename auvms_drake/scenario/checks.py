@@ -1,0 +1,268 @@
+"""Range, size and choice checks of a loaded scenario (one-line ScenarioError each).
+
+scenario/io.py checks keys and types before loading and calls `validate` after it. What
+depends on the model (one torque per motor, one thrust per thruster, one gain per task axis,
+body, joint and frame names) is checked where the plant is built (simulation/), with the
+same kind of message.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from auvms_drake import schema
+from auvms_drake.errors import ScenarioError
+from auvms_drake.scenario.tree import (
+    IMPLEMENTATIONS, TASK_MODELS, TASKS, WATER_IMPLEMENTATIONS, Coefficients, JointTorques, Scenario, Wrench,
+)
+
+# Fixed sizes of list-valued keys ('[]' stands for any list index): a single number given to
+# one fills it (docs/scenarios.md).
+SIZES = {
+    "initial.p_WBo": 3, "initial.rpy_WB": 3, "initial.twist_B": 6,
+    "current.velocity_W": 3, "current.mean_W": 3, "current.stddev": 3, "current.max_deviation": 3,
+    "open_loop.wrench_B": 6,
+    **{f"controller.posture.{k}": 3 for k in ("attitude_kp", "attitude_kd", "attitude_ki")},
+    "thrusters.units[].p_BoT_B": 3, "thrusters.units[].axis_B": 3,
+    "disturbances[].p_BoQ_B": 3, "disturbances[].wrench": 6, "disturbances[].amplitude": 6,
+    **{f"water.bodies[].{k}": 3 for k in ("p_BoBc_B", "p_BoBr_B", "p_BoC_B", "axis_B", "size", "semi_axes", "drag_coefficients")},
+}
+# Lists with one entry per task axis, joint or motor, whose size the model sets: one value
+# stands for every entry (a number given to one becomes that one value).
+TASK_AXIS_KEYS = tuple(f"controller.{k}" for k in ("Kc", "Lambda", "Gamma", "fuzzy.Ke", "fuzzy.Kd", "fuzzy.K1", "fuzzy.K2",
+                                                   "nlpid.KP", "nlpid.KI", "nlpid.KD", "lpid.KP", "lpid.KI", "lpid.KD"))
+ONE_FILLS_ALL = (*TASK_AXIS_KEYS, "controller.posture.joint_kp", "controller.posture.joint_kd", "controller.posture.joint_ki",
+                 "joints.motors.max_torque", "joints.friction.coulomb", "joints.friction.viscous")
+
+_POSITIVE = (
+    "duration", "log_period", "controller.period", "controller.uncertainty", "water.density", "current.time_constant",
+    "current.sample_period", "sensors.sample_period", "simulator.max_step_size", "simulator.accuracy",
+    "integral_limit", "max_forward", "max_reverse", "radius", "length", "size", "semi_axes",
+    "joints.motors.max_torque", "joints.friction.smoothing_velocity",
+)
+_NONNEGATIVE = (
+    "seed", "controller.Kc", "controller.Lambda", "controller.Gamma", "controller.fuzzy.", "controller.nlpid.",
+    "controller.lpid.", "controller.posture.", "controller.estimator.", "sensors.", "current.stddev",
+    "current.max_deviation", "time_constant", "joints.friction.coulomb", "joints.friction.viscous", "volume",
+    "drag_coefficient", "axial_drag_coefficient", "drag_coefficients", "frequency_hz", "batch.workers",
+)
+_MAY_BE_INFINITE = ("current.max_deviation", "montecarlo.", "max_forward", "max_reverse", "joints.motors.max_torque")
+SCHEMES = (
+    "runge_kutta2", "runge_kutta3", "runge_kutta5", "radau1", "radau3", "implicit_euler",
+    "semi_explicit_euler", "explicit_euler", "bogacki_shampine3", "velocity_implicit_euler",
+)
+_CHOICES = {
+    "water.implementation": WATER_IMPLEMENTATIONS,
+    "open_loop.thruster_command": ("wrench", "thrust"),
+    "controller.task": TASKS,
+    "controller.task_model": TASK_MODELS,
+    "controller.implementation": IMPLEMENTATIONS,
+    "simulator.integration_scheme": SCHEMES,
+}
+
+
+def _field(path: str) -> str:
+    """The last field name of a dotted path without indices: 'thrusters.units[0].p_BoT_B[1]' -> 'p_BoT_B'."""
+    return re.sub(r"\[\d+\]", "", path).rsplit(".", 1)[-1]
+
+
+def _matches(path: str, prefixes) -> bool:
+    plain = re.sub(r"\[\d+\]", "", path)
+    return plain.startswith(prefixes) or _field(path) in prefixes
+
+
+def _get(obj, dotted: str):
+    for part in dotted.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def validate(scenario: Scenario) -> None:
+    """Raises ScenarioError naming the first key whose value cannot be run."""
+    for path, value in schema.leaves(scenario):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            continue
+        root = re.sub(r"\[\d+\]$", "", path)
+        if path.startswith("controller.uncertainty_factors."):
+            if not (math.isfinite(value) and value > 0):
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be a finite number > 0")
+            continue
+        if isinstance(value, float):
+            if math.isnan(value) or (math.isinf(value) and not _matches(root, _MAY_BE_INFINITE)):
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be a finite number")
+            if _matches(root, _POSITIVE) and not value > 0:
+                raise ScenarioError(f"scenario key '{path}' = {value}: must be > 0")
+        if _matches(root, _NONNEGATIVE) and value < 0:
+            raise ScenarioError(f"scenario key '{path}' = {value}: must be >= 0")
+    for key, size in SIZES.items():
+        if "[]" in key:
+            continue  # entries of lists: below
+        try:
+            node = _get(scenario, key)
+        except AttributeError:
+            continue  # a field of the other union alternative
+        if len(node) != size:
+            raise ScenarioError(f"scenario key '{key}' = {list(node)}: expected {size} values, got {len(node)}")
+    if scenario.initial.p_WT and len(scenario.initial.p_WT) != 3:
+        raise ScenarioError(f"scenario key 'initial.p_WT' = {scenario.initial.p_WT}: expected 3 values, or none")
+    for key in ONE_FILLS_ALL:
+        if key != "joints.motors.max_torque" and not _get(scenario, key):
+            raise ScenarioError(f"scenario key '{key}' = []: give one value per entry, or one for every entry")
+    for key, allowed in _CHOICES.items():
+        value = _get(scenario, key)
+        if value not in allowed:
+            raise ScenarioError(f"scenario key '{key}' = {value!r}: use one of {', '.join(allowed)}")
+    if scenario.log_period > scenario.duration:
+        raise ScenarioError(f"scenario key 'log_period' = {scenario.log_period}: longer than duration {scenario.duration}")
+    if scenario.controller.period > scenario.duration:
+        raise ScenarioError(f"scenario key 'controller.period' = {scenario.controller.period}: longer than duration {scenario.duration}")
+    if scenario.sensors.dynamics_enabled:
+        for key in ("time_constant_q", "time_constant_v"):
+            if not getattr(scenario.sensors, key) > 0:
+                raise ScenarioError(
+                    f"scenario key 'sensors.{key}' = {getattr(scenario.sensors, key)}: must be > 0 while sensors.dynamics_enabled is true"
+                )
+    _check_thrusters(scenario)
+    _check_water_bodies(scenario)
+    _check_disturbances(scenario)
+    _check_controller(scenario)
+    validate_montecarlo(scenario.montecarlo)
+
+
+def _check_entry_sizes(prefix: str, entry, list_key: str) -> None:
+    for key, size in SIZES.items():
+        if not key.startswith(list_key + "[]."):
+            continue
+        name = key.rsplit(".", 1)[1]
+        value = getattr(entry, name, None)
+        if value is not None and len(value) != size:
+            raise ScenarioError(f"scenario key '{prefix}.{name}' = {value}: expected {size} values, got {len(value)}")
+
+
+def _check_thrusters(scenario) -> None:
+    units = scenario.thrusters.units
+    names = set()
+    for i, unit in enumerate(units):
+        key = f"thrusters.units[{i}]"
+        if not unit.name or unit.name in names:
+            why = "empty" if not unit.name else "used twice"
+            raise ScenarioError(f"scenario key '{key}.name' = {unit.name!r}: a thruster name must be unique and non-empty ({why})")
+        names.add(unit.name)
+        if not unit.body:
+            raise ScenarioError(f"scenario key '{key}.body' = '': name the body that carries the thruster")
+        _check_entry_sizes(key, unit, "thrusters.units")
+        if math.hypot(*unit.axis_B) < 1e-12:
+            raise ScenarioError(f"scenario key '{key}.axis_B' = {unit.axis_B}: must be a nonzero direction")
+    lags = [u.time_constant for u in units]
+    if any(lags) and not all(T > 0 for T in lags):
+        raise ScenarioError(f"scenario key 'thrusters.units[*].time_constant' = {lags}: all > 0 or all 0")
+    command = scenario.open_loop
+    if command.thruster_command == "thrust" and len(command.thrust) != len(units):
+        raise ScenarioError(
+            f"scenario key 'open_loop.thrust' = {command.thrust}: thruster_command 'thrust' needs one value per thruster "
+            f"({len(units)}: {', '.join(u.name for u in units) or 'none'})"
+        )
+    if command.thruster_command == "wrench" and len({u.body for u in units}) > 1:
+        raise ScenarioError(
+            "scenario key 'open_loop.thruster_command' = 'wrench': a body wrench is allocated over thrusters on one body; "
+            f"these are on {sorted({u.body for u in units})} (use 'thrust')"
+        )
+
+
+def _check_water_bodies(scenario) -> None:
+    for i, body in enumerate(scenario.water.bodies):
+        key = f"water.bodies[{i}]"
+        if not body.body:
+            raise ScenarioError(f"scenario key '{key}.body' = '': name the model's body")
+        _check_entry_sizes(key, body, "water.bodies")
+        if isinstance(body, Coefficients):
+            for name in ("added_mass", "linear_damping", "quadratic_damping"):
+                value = getattr(body, name)
+                if len(value) not in (6, 36):
+                    raise ScenarioError(
+                        f"scenario key '{key}.{name}' = {value}: expected 6 values (the diagonal) or 36 (6 x 6, row by row), "
+                        f"got {len(value)}"
+                    )
+            if len(body.quadratic_damping) == 6 and min(body.quadratic_damping) < 0:
+                raise ScenarioError(f"scenario key '{key}.quadratic_damping' = {body.quadratic_damping}: diagonal entries must be >= 0")
+
+
+def _check_disturbances(scenario) -> None:
+    for i, entry in enumerate(scenario.disturbances):
+        key = f"disturbances[{i}]"
+        if isinstance(entry, Wrench):
+            if not entry.body:
+                raise ScenarioError(f"scenario key '{key}.body' = '': name the body the wrench acts on")
+            if entry.frame not in ("world", "body"):
+                raise ScenarioError(f"scenario key '{key}.frame' = {entry.frame!r}: use 'world' or 'body'")
+            _check_entry_sizes(key, entry, "disturbances")
+        elif isinstance(entry, JointTorques):
+            n = len(entry.joints)
+            if not n or len(set(entry.joints)) != n:
+                raise ScenarioError(f"scenario key '{key}.joints' = {entry.joints}: name each joint once")
+            if len(entry.constant) != n:
+                raise ScenarioError(f"scenario key '{key}.constant' = {entry.constant}: expected {n} values (one per joint)")
+            if entry.amplitude and len(entry.amplitude) != n:
+                raise ScenarioError(f"scenario key '{key}.amplitude' = {entry.amplitude}: expected {n} values (one per joint), or none")
+
+
+def uncertain_names(scenario) -> tuple:
+    """What the controller's model error can scale: the categories of the general task model
+    (control/nominal_plant.UNCERTAINTY_CATEGORIES), or the planar fast path's parameters
+    (planar/task_space.UNCERTAIN_PARAMETERS)."""
+    if scenario.controller.task_model == "planar":
+        from auvms_drake.planar.task_space import UNCERTAIN_PARAMETERS
+
+        return UNCERTAIN_PARAMETERS
+    from auvms_drake.control.nominal_plant import UNCERTAINTY_CATEGORIES
+
+    return UNCERTAINTY_CATEGORIES
+
+
+def _check_controller(scenario) -> None:
+    c = scenario.controller
+    names = uncertain_names(scenario)
+    for name in c.uncertainty_factors:
+        if name not in names:
+            raise ScenarioError(
+                f"scenario key 'controller.uncertainty_factors.{name}': the {c.task_model} task model has no such "
+                f"parameter; use {', '.join(names)}"
+            )
+    if c.task == "pose" and c.task_model == "planar":
+        raise ScenarioError("scenario key 'controller.task' = 'pose': the planar task model has the tool point only (x, y)")
+    from auvms_drake.control.trajectory import KINDS, TIME_LAWS
+
+    for i, seg in enumerate(c.trajectory.segments):
+        key = f"controller.trajectory.segments[{i}]"
+        if seg.kind not in KINDS:
+            raise ScenarioError(f"scenario key '{key}.kind' = {seg.kind!r}: use one of {', '.join(KINDS)}")
+        if seg.time_law not in TIME_LAWS:
+            raise ScenarioError(f"scenario key '{key}.time_law' = {seg.time_law!r}: use one of {', '.join(TIME_LAWS)}")
+
+
+# Lower bounds a drawn value must respect (a model factor or a speed cannot be negative).
+_DRAW_LOWER = {"uncertainty_factor": 0.0, "current_speed": 0.0, "disturbance_scale": 0.0}
+
+
+def validate_montecarlo(mc) -> None:
+    if mc.runs < 1:
+        raise ScenarioError(f"scenario key 'montecarlo.runs' = {mc.runs}: must be >= 1")
+    for name in ("uncertainty_factor", "current_speed", "current_direction_deg", "disturbance_scale"):
+        dist = getattr(mc, name)
+        key = f"montecarlo.{name}"
+        if dist.low > dist.high:
+            raise ScenarioError(f"scenario key '{key}.low' = {dist.low}: above {key}.high = {dist.high}")
+        if hasattr(dist, "std"):
+            if not dist.std >= 0:
+                raise ScenarioError(f"scenario key '{key}.std' = {dist.std}: must be >= 0")
+            if not dist.low - 3 * dist.std <= dist.mean <= dist.high + 3 * dist.std:
+                raise ScenarioError(f"scenario key '{key}.mean' = {dist.mean}: more than 3 std outside [low, high]")
+        lower = _DRAW_LOWER.get(name)
+        if lower is not None and not dist.low >= lower and not (hasattr(dist, "std") and dist.std == 0 and dist.mean >= lower):
+            raise ScenarioError(f"scenario key '{key}.low' = {dist.low}: must be >= {lower:g} (a {name} below it is not physical)")
+        if name == "uncertainty_factor" and not (dist.high > 0):
+            raise ScenarioError(f"scenario key '{key}.high' = {dist.high}: must be > 0")
+
+
+__all__ = ["validate", "validate_montecarlo", "uncertain_names", "SIZES", "ONE_FILLS_ALL", "TASK_AXIS_KEYS", "SCHEMES"]

@@ -1,0 +1,468 @@
+"""The scenario: one dataclass tree for every AUVMS, whose branches mirror the diagram.
+
+    model        -> MultibodyPlant (a URDF/SDF: the vehicle on a floating or planar base, an arm, a tool frame)
+    water        -> add_water: buoyancy, drag, exact added mass (coefficients given, or from shapes)
+    thrusters    -> Thrusters: allocation from the poses, limits, lag, Drake's Propeller
+    joints       -> JointMotors (limits, the command latch, lag) and JointFriction
+    current      -> OceanCurrent (constant or Gauss-Markov)
+    disturbances -> wrenches on bodies (fixed in W or in the body, constant plus a sine) and joint torques
+    sensors      -> StateSensors (lag, seeded noise, sized from the plant)
+    open_loop    -> constant commands (`--controller none`)
+    initial      -> the plant's initial state
+    controller   -> the paper's three laws on the tool (`--controller proposed|nl-pid|l-pid`)
+    simulator    -> Drake's SimulatorConfig
+    montecarlo, batch -> what `auvms montecarlo` draws, where batches run
+
+Loaded with pydrake's `yaml_load_typed` (Drake's convention, as hardware_sim) by
+scenario/io.py, checked by scenario/checks.py; what depends on the model (one torque per
+motor, body and frame names) is checked when the plant is built. The defaults are a neutral
+start, not a vehicle: no model (a file must name one), no water bodies, no thrusters, still
+water, no disturbance, ideal sensors, an exact controller model, a held tool. The shipped
+vehicles' numbers live in their scenario files (auvms_drake/scenarios/*.yaml), each cited
+there; `extends: NAME` starts a file from another one.
+
+Units SI (m, s, kg, N, N m, rad). Frames in Drake's monogram notation: W the world (z up),
+B the vehicle's body frame, T the tool frame; wrenches and body velocities in Fossen's
+order [force; moment] = [X, Y, Z, K, M, N], [u, v, w, p, q, r]. A per-axis gain list holds
+one value per task axis, or one value for every axis.
+"""
+
+# No `from __future__ import annotations`: yaml_load_typed needs the field types as types.
+
+import dataclasses as dc
+import math
+import typing
+
+from pydrake.systems.analysis import SimulatorConfig
+
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimatorConfig
+from auvms_drake.control.fuzzy_pid import FuzzyPIDConfig
+from auvms_drake.control.pid import PIDGains
+from auvms_drake.control.trajectory import TrajectoryConfig
+from auvms_drake.physics.current import ConstantCurrent, GaussMarkovCurrent
+from auvms_drake.physics.sensors import StateSensorConfig
+
+
+def _f(*values):
+    """A list default (dataclasses need a factory for mutable defaults)."""
+    return dc.field(default_factory=lambda: list(values))
+
+
+def _empty():
+    return dc.field(default_factory=list)
+
+
+# ---------------------------------------------------------------- model
+@dc.dataclass
+class ModelConfig:
+    """The rigid bodies: a URDF or SDF model.
+
+    file: a path relative to the scenario file that names it (absolute once loaded), or a
+    `package://` URL (`package://auvms_drake/...`: the models shipped with auvms-drake;
+    another package: list its package.xml in `package_xmls`, paths as `file`).
+    vehicle_body: the vehicle's body, on a free-floating joint (6-DOF) or on planar joints
+    (prismatic x, prismatic y, revolute yaw about z, as the paper's AUVMS); empty: the
+    model's one floating body. tool_frame: the frame whose origin is the tool point T, which
+    the controller moves; empty: none (open loop only).
+    """
+
+    file: str = ""
+    package_xmls: typing.List[str] = _empty()
+    vehicle_body: str = ""
+    tool_frame: str = ""
+
+
+# ---------------------------------------------------------------- water
+@dc.dataclass
+class Coefficients:
+    """A body's hydrodynamic coefficients as given (water.HydroBody; docs/hydrodynamics.md).
+
+    Fossen order [u, v, w, p, q, r], body components, about the point Br (p_BoBr_B).
+    added_mass, linear_damping: 6 values (the diagonal) or 36 (the 6 x 6 matrix row by row),
+    positive entries (Fossen's -X_udot, -X_u). quadratic_damping: 6 values (the diagonal:
+    force i = -Q_i |nu_i| nu_i) or 36 (row i, column j: the coefficient of |nu_j| nu_j in
+    force i, e.g. the paper's Yrr |r| r in sway). volume (m^3) and the centre of buoyancy
+    p_BoBc_B give the buoyancy rho V g at Bc.
+    """
+
+    body: str = ""
+    volume: float = 0.0
+    p_BoBc_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    p_BoBr_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    added_mass: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    linear_damping: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    quadratic_damping: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@dc.dataclass
+class Cylinder:
+    """A solid cylinder on `body` (water.shapes.cylinder: strip theory, docs/hydrodynamics.md 5)."""
+
+    body: str = ""
+    radius: float = 0.02
+    length: float = 0.1
+    axis_B: typing.List[float] = _f(0.0, 0.0, 1.0)
+    p_BoC_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    drag_coefficient: float = 1.2
+    axial_drag_coefficient: float = 0.82
+
+
+@dc.dataclass
+class Sphere:
+    """A sphere on `body` (water.shapes.sphere)."""
+
+    body: str = ""
+    radius: float = 0.1
+    p_BoC_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    drag_coefficient: float = 0.47
+
+
+@dc.dataclass
+class Box:
+    """A box with edges `size` along B's axes (water.shapes.box; rough, see its validity)."""
+
+    body: str = ""
+    size: typing.List[float] = _f(0.1, 0.1, 0.1)
+    p_BoC_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    drag_coefficient: float = 1.05
+
+
+@dc.dataclass
+class Ellipsoid:
+    """An ellipsoid with semi-axes along B's axes (water.shapes.ellipsoid: exact potential flow)."""
+
+    body: str = ""
+    semi_axes: typing.List[float] = _f(0.2, 0.1, 0.1)
+    p_BoC_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    drag_coefficients: typing.List[float] = _f(0.2, 0.9, 0.9)
+
+
+HydroBodyConfig = typing.Union[Coefficients, Cylinder, Sphere, Box, Ellipsoid]
+WATER_IMPLEMENTATIONS = ("separate", "fused", "planar_fast")
+
+
+@dc.dataclass
+class WaterConfig:
+    """Buoyancy, drag and exact added mass of every listed body (auvms_drake.water.add_water).
+
+    density: kg/m^3 (sea water 1025, fresh 997-1000). implementation: "separate" (Buoyancy,
+    Drag, AddedMass: one system per effect), "fused" (WaterFused: the same forces in one
+    system, tested equal to 1e-12, faster) or "planar_fast" (the hand-expanded block for the
+    paper's planar AUVMS only, auvms_drake/planar; tested equal to the general path over the
+    180 s paper run; docs/performance.md). Several entries for one body are combined
+    (water.shapes.combine). trim_float: add a massless float to the vehicle body, sized at
+    the initial configuration so that the whole system is neutral and free of roll and pitch
+    moment with the vehicle level (water/trim.py; docs/vehicles.md, "Trim"). enabled false:
+    no water at all (the system falls freely).
+    """
+
+    enabled: bool = True
+    density: float = 1025.0
+    implementation: str = "separate"
+    trim_float: bool = False
+    bodies: typing.List[HydroBodyConfig] = _empty()
+
+
+# ---------------------------------------------------------------- actuators
+@dc.dataclass
+class ThrusterUnit:
+    """One thruster (physics.thruster_layout.Thruster): a point T on `body` (p_BoT_B), a
+    forward axis axis_B, its own forward and reverse limits (N, > 0; .inf: none), a
+    first-order lag (s; all > 0 or all 0), and the propeller's moment per newton along the
+    axis (N m / N)."""
+
+    name: str = ""
+    body: str = ""
+    p_BoT_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    axis_B: typing.List[float] = _f(1.0, 0.0, 0.0)
+    max_forward: float = math.inf
+    max_reverse: float = math.inf
+    time_constant: float = 0.0
+    moment_ratio: float = 0.0
+
+
+@dc.dataclass
+class ThrustersConfig:
+    """The thrusters; the allocation matrix is computed from their poses (docs/modeling.md 6)."""
+
+    units: typing.List[ThrusterUnit] = _empty()
+
+
+@dc.dataclass
+class JointMotorsConfig:
+    """The joint motors: T tau' = sat(tau_cmd[k]) - tau (physics/joint_motors.py).
+
+    joints: the motor joints, in command order; empty: the model's actuated joints, or, for a
+    model without actuators (a URDF without transmissions), every one-DOF joint outside the
+    vehicle's base (their torques then enter as a generalized force). max_torque: |tau| per
+    motor (N m, N on a prismatic joint), one value for every motor; empty: no limit. Applied
+    in the diagram, not by the plant: a plant-side clamp would be unseen by the added-mass
+    solve. time_constant: the motors' first-order lag (s; 0: none).
+    """
+
+    joints: typing.List[str] = _empty()
+    max_torque: typing.List[float] = _empty()
+    time_constant: float = 0.0
+
+
+@dc.dataclass
+class JointFrictionConfig:
+    """Smoothed Coulomb plus viscous friction, tau_f,i = -(coulomb_i tanh(w_i / smoothing_velocity)
+    + viscous_i w_i) (physics/joint_friction.py). joints: empty: the motor joints. coulomb (N m),
+    viscous (N m s/rad): one value per joint, or one for every joint. The tanh smoothing keeps
+    the vector field smooth for an explicit integrator (docs/modeling.md)."""
+
+    enabled: bool = False
+    joints: typing.List[str] = _empty()
+    coulomb: typing.List[float] = _f(0.0)
+    viscous: typing.List[float] = _f(0.0)
+    smoothing_velocity: float = 0.05
+
+
+@dc.dataclass
+class JointsConfig:
+    motors: JointMotorsConfig = dc.field(default_factory=JointMotorsConfig)
+    friction: JointFrictionConfig = dc.field(default_factory=JointFrictionConfig)
+
+
+# ---------------------------------------------------------------- disturbances
+@dc.dataclass
+class Wrench:
+    """An external wrench w(t) = wrench + amplitude sin(2 pi frequency_hz t) on `body` at the
+    point Q (p_BoQ_B), [fx, fy, fz, mx, my, mz] (N, N m; moment about Q). frame "world": its
+    components are along W whatever the body's attitude (a steady push); "body": along B,
+    turning with it (a tether at a fitting). The paper's end-effector force is a world wrench
+    on the last link at the tool point."""
+
+    body: str = ""
+    p_BoQ_B: typing.List[float] = _f(0.0, 0.0, 0.0)
+    frame: str = "world"
+    wrench: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    amplitude: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    frequency_hz: float = 0.0
+
+
+@dc.dataclass
+class JointTorques:
+    """Disturbance torques on named joints (N m; N on a prismatic joint), constant plus
+    amplitude sin(2 pi frequency_hz t): a generalized force, as the paper's d on th1, th2."""
+
+    joints: typing.List[str] = _empty()
+    constant: typing.List[float] = _empty()
+    amplitude: typing.List[float] = _empty()
+    frequency_hz: float = 0.0
+
+
+DisturbanceConfig = typing.Union[Wrench, JointTorques]
+
+
+# ---------------------------------------------------------------- commands & start
+@dc.dataclass
+class OpenLoopCommand:
+    """Constant commands for `--controller none`.
+
+    thruster_command "wrench": `wrench_B` [X, Y, Z, K, M, N] (N, N m, about Bo in B) through
+    the allocation (pinv and direction-keeping scaling; a planar base takes X, Y, N only);
+    "thrust": `thrust`, one value per thruster in the order of thrusters.units (N,
+    + forward), through the limits. joint_torques: one per motor (N m); empty: the constant
+    torques that hold the arm against its weight and buoyancy at the initial configuration
+    with the vehicle level (zero where gravity does no work on the joints).
+    """
+
+    thruster_command: str = "wrench"
+    wrench_B: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    thrust: typing.List[float] = _empty()
+    joint_torques: typing.List[float] = _empty()
+
+
+@dc.dataclass
+class InitialState:
+    """The start: the vehicle's pose and body velocity, the joints'.
+
+    p_WBo (m) and rpy_WB (rad; Drake's RollPitchYaw, R_WB = Rz(yaw) Ry(pitch) Rx(roll)) of the
+    vehicle body; a planar base takes x, y and yaw (z, roll and pitch must be its own, 0).
+    twist_B: its body velocity [u, v, w, p, q, r] (m/s, rad/s, in B). joint_positions: one
+    value per position of the joints outside the base, in the plant's order; empty: the
+    model's zero configuration. joint_velocities: one per velocity of those joints; empty:
+    zero. p_WT: where the tool point starts (m, W); empty: where the pose puts it; given: the
+    vehicle's position is shifted (the attitude and joints kept) to put the tool there.
+    """
+
+    p_WBo: typing.List[float] = _f(0.0, 0.0, 0.0)
+    rpy_WB: typing.List[float] = _f(0.0, 0.0, 0.0)
+    twist_B: typing.List[float] = _f(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    joint_positions: typing.List[float] = _empty()
+    joint_velocities: typing.List[float] = _empty()
+    p_WT: typing.List[float] = _empty()
+
+
+# ---------------------------------------------------------------- controller
+@dc.dataclass
+class PostureConfig:
+    """The null-space posture loop (redundancy resolution, docs/control.md 9.3).
+
+    PID on the vehicle's attitude error (roll and pitch to level, heading to its initial
+    value; an SO(3) error, rad; a planar base has the heading only, with the yaw gains) and
+    on every arm joint's error to its initial position, as accelerations through the nominal
+    inverse dynamics, projected so that the tool does not feel them. Gains 1/s^2, 1/s,
+    1/s^3; attitude: [roll, pitch, yaw]; joints: one value per joint, or one for every joint.
+    integral_limit bounds each integrated error (rad s).
+    """
+
+    attitude_kp: typing.List[float] = _f(4.0, 4.0, 4.0)
+    attitude_kd: typing.List[float] = _f(4.0, 4.0, 4.0)
+    attitude_ki: typing.List[float] = _f(2.0, 2.0, 2.0)
+    joint_kp: typing.List[float] = _f(4.0)
+    joint_kd: typing.List[float] = _f(4.0)
+    joint_ki: typing.List[float] = _f(2.0)
+    integral_limit: float = 1.0
+
+
+TASKS = ("position", "pose")
+TASK_MODELS = ("general", "planar")
+IMPLEMENTATIONS = ("blocks", "fused")
+
+
+@dc.dataclass
+class ControllerConfig:
+    """The paper's three laws on the tool point (sections 3-4; docs/control.md).
+
+    task "position": the tool point p_WT, axes [x, y, z] of W ([x, y] on a planar base);
+    "pose" (floating base): also the tool frame's orientation error from its initial
+    orientation, an SO(3) rotation vector in W, axes [x, y, z, rx, ry, rz] (rad, N m).
+    Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis. uncertainty: the controller's
+    nominal model holds `uncertainty` x the true dynamic parameters (0.8: the paper's 20 %
+    model error); uncertainty_factors overrides single ones (general task model: the
+    categories of control/nominal_plant.UNCERTAINTY_CATEGORIES; planar: the parameters of
+    planar/task_space.UNCERTAIN_PARAMETERS). period: the control sample (s).
+
+    task_model "general": the task model and redundancy resolution of any AUVMS (a second
+    MultibodyPlant parsed from the same model, with its M, J and bias terms); "planar": the
+    hand-expanded fast path for the paper's AUVMS (planar/task_model.py), tested equal.
+    implementation "blocks": one LeafSystem per block of Fig. 6, drawn by name in the diagram
+    graph; "fused": the same functions in one LeafSystem, bit-identical outputs, faster (for
+    batches).
+    """
+
+    period: float = 0.01
+    task: str = "position"
+    task_model: str = "general"
+    implementation: str = "blocks"
+    Kc: typing.List[float] = _f(5.0)
+    Lambda: typing.List[float] = _f(3.0)
+    Gamma: typing.List[float] = _f(2.0)
+    uncertainty: float = 1.0
+    uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
+    fuzzy: FuzzyPIDConfig = dc.field(default_factory=FuzzyPIDConfig)
+    lpid: PIDGains = dc.field(default_factory=PIDGains)
+    nlpid: PIDGains = dc.field(default_factory=PIDGains)
+    estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
+    posture: PostureConfig = dc.field(default_factory=PostureConfig)
+    trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
+
+
+# ---------------------------------------------------------------- batches
+@dc.dataclass
+class Uniform:
+    """Uniform on [low, high] (low == high fixes the value)."""
+
+    low: float = 0.0
+    high: float = 1.0
+
+
+@dc.dataclass
+class Normal:
+    """Gaussian N(mean, std^2), truncated to [low, high] by redrawing."""
+
+    mean: float = 0.0
+    std: float = 1.0
+    low: float = -math.inf
+    high: float = math.inf
+
+
+Distribution = typing.Union[Uniform, Normal]
+
+
+@dc.dataclass
+class MonteCarloConfig:
+    """What `auvms montecarlo` randomizes, one independent draw per run (docs/batch.md).
+
+    Draw i of a batch with seed s comes from numpy's generator seeded [s, 7, i]; every
+    controller gets the same draws, so their comparison is paired. OPEN choices:
+    - uncertainty_factor: each of the controller model's parameters (the task model's
+      uncertainty names) gets its own factor; U(0.7, 1.3) brackets the paper's uniform 0.8
+      by model errors of either sign.
+    - current_speed (m/s) and current_direction_deg (from the world x axis): the horizontal
+      current; U(0, 0.4) covers the paper's 0.22 m/s; a Gauss-Markov current keeps its type
+      and gets its mean drawn; the vertical component is kept.
+    - disturbance_scale multiplies every disturbance's constant part.
+    - randomize_seed draws a new seed per run (sensor noise, Gauss-Markov current, the
+      estimator's initial value).
+    - tie_restoring_to_mass: the nominal buoyancy takes the mass's drawn factor, so that a
+      vehicle trimmed neutral is neutral to its controller as well (docs/results.md 8).
+    """
+
+    runs: int = 100
+    uncertainty_factor: Distribution = dc.field(default_factory=lambda: Uniform(0.7, 1.3))
+    current_speed: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 0.4))
+    current_direction_deg: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 360.0))
+    disturbance_scale: Distribution = dc.field(default_factory=lambda: Uniform(0.5, 1.5))
+    randomize_seed: bool = True
+    tie_restoring_to_mass: bool = True
+
+
+@dc.dataclass
+class BatchConfig:
+    """Where a sweep or Monte Carlo batch runs (the command line overrides both).
+
+    workers: local processes, 0 = one per core. scheduler: a Dask distributed scheduler
+    address ("tcp://host:8786"); empty runs on the local process pool.
+    """
+
+    workers: int = 0
+    scheduler: str = ""
+
+
+def _default_simulator():
+    # Error-controlled RK3 (Drake's default scheme) with steps up to 10 ms: safe for a model
+    # whose stiffness nobody has measured yet. The shipped scenarios use a fixed 10 ms step,
+    # measured against an error-controlled reference (docs/modeling.md, docs/vehicles.md).
+    return SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=0.01, accuracy=1e-4, use_error_control=True)
+
+
+@dc.dataclass
+class Scenario:
+    """A whole run: the model, what acts on it, its start, and how to simulate and log.
+
+    extends: a built-in scenario's name or a scenario file (relative to this one) whose
+    values are this file's defaults; empty: the neutral defaults. Resolved when loading.
+    """
+
+    name: str = "scenario"
+    extends: str = ""
+    seed: int = 0
+    duration: float = 10.0
+    log_period: float = 0.01
+    model: ModelConfig = dc.field(default_factory=ModelConfig)
+    water: WaterConfig = dc.field(default_factory=WaterConfig)
+    thrusters: ThrustersConfig = dc.field(default_factory=ThrustersConfig)
+    joints: JointsConfig = dc.field(default_factory=JointsConfig)
+    current: typing.Union[ConstantCurrent, GaussMarkovCurrent] = dc.field(default_factory=ConstantCurrent)
+    disturbances: typing.List[DisturbanceConfig] = _empty()
+    sensors: StateSensorConfig = dc.field(default_factory=lambda: StateSensorConfig(dynamics_enabled=False, noise_enabled=False))
+    open_loop: OpenLoopCommand = dc.field(default_factory=OpenLoopCommand)
+    initial: InitialState = dc.field(default_factory=InitialState)
+    controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
+    simulator: SimulatorConfig = dc.field(default_factory=_default_simulator)
+    montecarlo: MonteCarloConfig = dc.field(default_factory=MonteCarloConfig)
+    batch: BatchConfig = dc.field(default_factory=BatchConfig)
+
+
+__all__ = [
+    "Scenario", "ModelConfig", "WaterConfig", "Coefficients", "Cylinder", "Sphere", "Box", "Ellipsoid",
+    "HydroBodyConfig", "ThrusterUnit", "ThrustersConfig", "JointMotorsConfig", "JointFrictionConfig", "JointsConfig",
+    "Wrench", "JointTorques", "DisturbanceConfig", "OpenLoopCommand", "InitialState", "FuzzyPIDConfig", "PIDGains",
+    "DisturbanceEstimatorConfig", "PostureConfig", "ControllerConfig", "Uniform", "Normal", "Distribution",
+    "MonteCarloConfig", "BatchConfig", "ConstantCurrent", "GaussMarkovCurrent", "StateSensorConfig",
+    "TrajectoryConfig", "WATER_IMPLEMENTATIONS", "TASKS", "TASK_MODELS", "IMPLEMENTATIONS",
+]

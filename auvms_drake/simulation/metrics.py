@@ -1,0 +1,116 @@
+"""What a reader checks first in a run, computed from its series, with the unit of each entry.
+
+    tracking_metrics(series, after=5.0)  # per task axis: max |e|, RMS, L2 of e = mu_d - mu
+    run_metrics(series, wall_time, duration)
+
+The paper's ME, RMS and L2 (docs/control.md 7): e sampled every log period from t >= after;
+L2 = sqrt(integral e^2 dt), so L2 / RMS = sqrt(duration), ~13.4 for 180 s, close to the
+paper's ratio of ~14.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from auvms_drake.control.task_axes import error_unit
+
+
+def tracking_metrics(series, after: float = 0.0) -> dict:
+    """{axis: {max_error, rms, l2}} of e = mu_d - mu over the samples with t >= after."""
+    keep = series["t"] >= after
+    t = series["t"][keep]
+    err = series["ee_desired"][keep] - series["ee"][keep]
+    out = {}
+    for k, axis in enumerate(str(a) for a in series["task_axes"]):
+        e = err[:, k]
+        out[axis] = {
+            "max_error": float(np.max(np.abs(e))),
+            "rms": float(np.sqrt(np.mean(e * e))),
+            "l2": float(np.sqrt(np.trapezoid(e * e, t))),
+        }
+    return out
+
+
+def run_metrics(series: dict, wall_time: float, duration: float) -> dict:
+    """The summary of any run (units in METRIC_UNITS)."""
+    speed = np.linalg.norm(series["nu_B"][:, :3], axis=1)
+    path = np.sum(np.linalg.norm(np.diff(series["p_WBo"], axis=0), axis=1)) if len(series["t"]) > 1 else 0.0
+    metrics = {
+        "duration_s": duration,
+        "wall_time_s": wall_time,
+        "realtime_factor": duration / wall_time if wall_time > 0 else math.inf,
+        "samples": int(len(series["t"])),
+        "q_names": [str(s) for s in series["q_names"]],
+        "final_q": series["q"][-1].tolist(),
+        "v_names": [str(s) for s in series["v_names"]],
+        "final_v": series["v"][-1].tolist(),
+        "vehicle_start_W": series["p_WBo"][0].tolist(),
+        "vehicle_end_W": series["p_WBo"][-1].tolist(),
+        "vehicle_path_length": float(path),
+        "final_rpy_WB": series["rpy_WB"][-1].tolist(),
+        "final_nu_B": series["nu_B"][-1].tolist(),
+        "max_vehicle_speed": float(speed.max()),
+    }
+    if "thrust" in series:
+        metrics["thruster_names"] = [str(s) for s in series["thruster_names"]]
+        metrics["max_abs_thrust"] = np.abs(series["thrust"]).max(axis=0).tolist()
+    if "p_WT" in series:
+        metrics["tool_start_W"], metrics["tool_end_W"] = series["p_WT"][0].tolist(), series["p_WT"][-1].tolist()
+    if "saturation_scale" in series:
+        metrics["saturated_fraction"] = float(np.mean(series["saturation_scale"] < 1.0))
+    if "joint_torque" in series:
+        metrics["actuator_names"] = [str(s) for s in series["actuator_names"]]
+        metrics["max_abs_joint_torque"] = np.abs(series["joint_torque"]).max(axis=0).tolist()
+    return metrics
+
+
+def tracking_units(series) -> str:
+    axes = [str(a) for a in series.get("task_axes", ())]
+    units = ", ".join(f"{a}: {'rad' if error_unit(a) == 'mrad' else 'm'}" for a in axes)
+    return f"per task axis ({units}) of e = mu_d - mu: max_error, rms, and l2 (x s^0.5: sqrt of integral e^2 dt)"
+
+
+METRIC_UNITS = {
+    "duration_s": "s",
+    "wall_time_s": "s (the simulation alone)",
+    "realtime_factor": "simulated s per wall-clock s",
+    "samples": "count",
+    "q_names": "names of final_q's entries (the plant's positions)",
+    "final_q": "per q_names: unitless (quaternion), m (position), rad (angle)",
+    "v_names": "names of final_v's entries (the plant's velocities)",
+    "final_v": "per v_names: rad/s (angular, in W for a floating vehicle), m/s (linear, in W), rad/s (joint)",
+    "vehicle_start_W": "[m, m, m], p_WBo in W (z up)",
+    "vehicle_end_W": "[m, m, m], p_WBo in W (z up)",
+    "vehicle_path_length": "m (sum of the distances between logged positions)",
+    "final_rpy_WB": "[rad, rad, rad] roll, pitch, yaw (R_WB = Rz Ry Rx)",
+    "final_nu_B": "[m/s, m/s, m/s, rad/s, rad/s, rad/s] u, v, w, p, q, r in B",
+    "max_vehicle_speed": "m/s (|v_WBo|, through the ground, not the water)",
+    "thruster_names": "names of max_abs_thrust's entries",
+    "max_abs_thrust": "N per thruster (delivered)",
+    "tool_start_W": "[m, m, m], p_WT in W",
+    "tool_end_W": "[m, m, m], p_WT in W",
+    "saturated_fraction": "fraction of samples with the allocation scaled down (0..1)",
+    "actuator_names": "names of max_abs_joint_torque's entries (the motor joints)",
+    "max_abs_joint_torque": "N m per motor (N for a prismatic joint), applied",
+    "controller": "name of the control law (none: open loop)",
+    "trim_float_volume": "m^3 (the massless trim float on the vehicle; 0 without one)",
+    "trim_float_p_BoT_B": "[m, m, m] where the trim float's buoyancy acts, in B",
+    "tracking": "see tracking_units, over the whole run",
+    "tracking_after_5s": "see tracking_units, from t = 5 s on",
+}
+
+
+def metric_units(metrics: dict, series=None) -> dict:
+    """The units of the entries of `metrics` ('unstated' for an entry added without one; a
+    test holds every entry of a run to having one)."""
+    units = {k: METRIC_UNITS.get(k, "unstated") for k in metrics if k != "units"}
+    if series is not None and "task_axes" in series:
+        for key in ("tracking", "tracking_after_5s"):
+            if key in units:
+                units[key] = tracking_units(series) + (", from t = 5 s on" if key.endswith("5s") else ", over the whole run")
+    return units
+
+
+__all__ = ["tracking_metrics", "run_metrics", "metric_units", "METRIC_UNITS"]

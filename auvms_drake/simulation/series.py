@@ -1,0 +1,162 @@
+"""The logged signals of a run as named arrays, one row per sample, sized by the plant and the task.
+
+    series = timeseries(sim)        # what timeseries.npz holds
+    columns = series_columns(series)  # {channel: [CSV column names, unit last]}
+
+Channels: t (s); q, v (the plant's true state, named q_names / v_names); q_measured,
+v_measured; p_WBo (m), rpy_WB (rad) and nu_B = [u, v, w, p, q, r] (m/s, rad/s, in B) of the
+vehicle; p_WT (m), the tool point in W (with a tool frame); thrust (delivered) and
+thrust_command (after the allocation and limits), N per thruster; saturation_scale (wrench
+commands); joint_torque (the motors' applied torques); current (m/s, in W);
+wrench_command_B (the held body wrench the controller or the open loop asks for). With a
+controller: tau_ct, feedback (S), tau_dis_hat per task axis, held (row k + 1 holds what was
+computed at t_k and acted over [t_k, t_k+1]; row 0 the first command, the holds are latched
+at t = 0); ee = the task's mu (the tool point's axes, then a pose task's orientation error);
+ee_desired; controller_name. Name arrays: q_names, v_names, joint_q_names, joint_v_names,
+thruster_names, actuator_names (the motor joints), task_axes, and the units (q_units,
+v_units, actuator_units); thrust limits thrust_max_forward, thrust_max_reverse (N);
+base_kind ("floating" or "planar").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RollPitchYaw
+
+from auvms_drake.control.posture import rotation_vector
+from auvms_drake.control.task_axes import is_rotational
+
+
+def timeseries(sim) -> dict:
+    """The logged signals and what is derived from them (module docstring)."""
+    context = sim.simulator.get_context()
+    logs = {name: logger.FindLog(context) for name, logger in sim.loggers.items()}
+    t = logs["state"].sample_times()
+    n = min(log.num_samples() for log in logs.values())  # loggers of one period share sample times
+    data = {name: log.data().T[:n] for name, log in logs.items()}
+    plant, layout, scenario = sim.plant, sim.layout, sim.scenario
+    nq = plant.num_positions()
+    state = data.pop("state")
+    q, v = state[:, :nq], state[:, nq:]
+    series = {"t": t[:n], "q": q, "v": v, "q_measured": data.pop("q_measured"), "v_measured": data.pop("v_measured")}
+    motion = _vehicle_motion(plant, layout, q, v)
+    R_WT = motion.pop("R_WT", None)
+    series.update(motion)
+    if "current_W" in data:
+        data["current"] = data.pop("current_W")
+    series.update(data)
+    if "saturation_scale" in series:
+        series["saturation_scale"] = series["saturation_scale"][:, 0]
+    if sim.control is not None:
+        control = sim.control
+        m = control.m
+        diag = series.pop("diagnostics")
+        series["tau_ct"], series["feedback"], series["tau_dis_hat"] = diag[:, :m], diag[:, m:2 * m], diag[:, 2 * m:]
+        series["ee"] = series["p_WT"][:, :min(m, 3)]
+        if m == 6:  # the pose task: [p_WT; phi_W], phi_W measured from the held R_WD as the task does
+            R_WD = control.model.task.R_WD
+            phi = np.array([R_WD @ rotation_vector(R_WD.T @ R) for R in R_WT])
+            series["ee"] = np.hstack((series["p_WT"], phi))
+        series["ee_desired"] = control.trajectory.sample(series["t"])[0]
+        series["controller_name"] = np.array(control.law)
+        series["task_axes"] = np.array(control.axes)
+    units = scenario.thrusters.units
+    series.update(
+        q_names=np.array(layout.q_names), v_names=np.array(layout.v_names),
+        joint_q_names=np.array([layout.q_names[i] for i in layout.joint_q]),
+        joint_v_names=np.array([layout.v_names[i] for i in layout.joint_v]),
+        thruster_names=np.array(layout.thruster_names), actuator_names=np.array(layout.motor_joints),
+        q_units=np.array(layout.q_units), v_units=np.array(layout.v_units), actuator_units=np.array(layout.motor_units),
+        thrust_max_forward=np.array([u.max_forward for u in units]), thrust_max_reverse=np.array([u.max_reverse for u in units]),
+        base_kind=np.array(layout.base.kind),
+    )
+    return series
+
+
+def _vehicle_motion(plant, layout, q, v):
+    """p_WBo, rpy_WB, nu_B and (with a tool frame) p_WT, R_WT per sample, by Drake's kinematics."""
+    context = plant.CreateDefaultContext()
+    body = plant.GetBodyByName(layout.vehicle_body)
+    tool = plant.GetFrameByName(layout.tool_frame) if layout.tool_frame else None
+    rows = len(q)
+    p_WBo, rpy, nu_B, p_WT = np.empty((rows, 3)), np.empty((rows, 3)), np.empty((rows, 6)), np.empty((rows, 3))
+    R_WT = np.empty((rows, 3, 3))
+    for k in range(rows):
+        plant.SetPositionsAndVelocities(context, np.concatenate((q[k], v[k])))
+        X_WB = plant.EvalBodyPoseInWorld(context, body)
+        R_BW = X_WB.rotation().inverse()
+        p_WBo[k] = X_WB.translation()
+        rpy[k] = RollPitchYaw(X_WB.rotation()).vector()
+        V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
+        nu_B[k, :3], nu_B[k, 3:] = R_BW @ V_WB.translational(), R_BW @ V_WB.rotational()
+        if tool is not None:
+            X_WT = tool.CalcPoseInWorld(context).GetAsMatrix34()
+            p_WT[k], R_WT[k] = X_WT[:, 3], X_WT[:, :3]
+    out = {"p_WBo": p_WBo, "rpy_WB": rpy, "nu_B": nu_B}
+    if tool is not None:
+        out["p_WT"], out["R_WT"] = p_WT, R_WT
+    return out
+
+
+# ---------------------------------------------------------------- CSV columns
+_FIXED_COLUMNS = {
+    "t": ["t_s"],
+    "p_WBo": ["vehicle_x_m", "vehicle_y_m", "vehicle_z_m"],
+    "rpy_WB": ["vehicle_roll_rad", "vehicle_pitch_rad", "vehicle_yaw_rad"],
+    "nu_B": ["u_m_per_s", "v_m_per_s", "w_m_per_s", "p_rad_per_s", "q_rad_per_s", "r_rad_per_s"],
+    "p_WT": ["tool_x_m", "tool_y_m", "tool_z_m"],
+    "saturation_scale": ["saturation_scale_unitless"],
+    "current": ["current_x_m_per_s", "current_y_m_per_s", "current_z_m_per_s"],
+}
+SERIES_ORDER = ("t", "q", "v", "q_measured", "v_measured", "p_WBo", "rpy_WB", "nu_B", "p_WT", "thrust",
+                "thrust_command", "saturation_scale", "joint_torque", "current", "wrench_command_B",
+                "ee", "ee_desired", "tau_ct", "feedback", "tau_dis_hat", "tau_dis")
+# The closed loop's channels per task axis: name stem and the unit of a translational axis.
+_TASK_COLUMNS = {"ee": ("tool_{}", "m"), "ee_desired": ("tool_desired_{}", "m"), "tau_ct": ("task_force_{}", "N"),
+                 "feedback": ("feedback_{}", None), "tau_dis_hat": ("disturbance_estimate_{}", "N"),
+                 "tau_dis": ("disturbance_true_{}", "N")}
+# The feedback S has the unit of what it stands for in each law (docs/control.md 4, 6): the
+# fuzzy S_PID a sliding velocity, the NL-PID's chi an acceleration, the L-PID's a force.
+FEEDBACK_UNITS = {"proposed": "m_per_s", "nl-pid": "m_per_s2", "l-pid": "N"}
+# A rotational task axis (the pose task's rx, ry, rz) has the rotational unit of a
+# translational one: an orientation error in rad, a task force in N m.
+_ROTATIONAL_UNITS = {"m": "rad", "m_per_s": "rad_per_s", "m_per_s2": "rad_per_s2", "N": "Nm"}
+_WRENCH_COLUMNS = {"X": "X_N", "Y": "Y_N", "Z": "Z_N", "K": "K_Nm", "M": "M_Nm", "N": "N_Nm"}
+CSV_FORMAT = "%.9g"  # 9 significant digits: float64 round-trips to 5e-9 relative
+
+
+def task_axis_columns(stem: str, unit: str, axes) -> list:
+    """Column names stem.format(axis) + unit per task axis (rotational axes in their units)."""
+    return [f"{stem.format(a)}_{_ROTATIONAL_UNITS[unit] if is_rotational(a) else unit}" for a in axes]
+
+
+def _strings(series, key):
+    return [str(s) for s in series.get(key, [])]
+
+
+def series_columns(series: dict) -> dict:
+    """{channel: [column names]} for every time series of `series` (names from the series'
+    own name arrays, so the columns match the plant that made it)."""
+    q_names, v_names = _strings(series, "q_names"), _strings(series, "v_names")
+    q_units, v_units = _strings(series, "q_units"), _strings(series, "v_units")
+    columns = dict(_FIXED_COLUMNS)
+    columns["q"] = [f"{n}_{u}" for n, u in zip(q_names, q_units)]
+    columns["v"] = [f"{n}_rate_{u}" for n, u in zip(v_names, v_units)]
+    columns["q_measured"] = [f"{n}_meas_{u}" for n, u in zip(q_names, q_units)]
+    columns["v_measured"] = [f"{n}_rate_meas_{u}" for n, u in zip(v_names, v_units)]
+    columns["thrust"] = [f"{n}_N" for n in _strings(series, "thruster_names")]
+    columns["thrust_command"] = [f"{n}_command_N" for n in _strings(series, "thruster_names")]
+    columns["joint_torque"] = [f"{n}_{u}" for n, u in zip(_strings(series, "actuator_names"), _strings(series, "actuator_units"))]
+    if "wrench_command_B" in series:
+        axes = ("X", "Y", "Z", "K", "M", "N") if series["wrench_command_B"].shape[1] == 6 else ("X", "Y", "N")
+        columns["wrench_command_B"] = [f"wrench_command_{_WRENCH_COLUMNS[a]}" for a in axes]
+    axes = _strings(series, "task_axes")
+    for name, (stem, unit) in _TASK_COLUMNS.items():
+        if name in series:
+            if name == "feedback":
+                unit = FEEDBACK_UNITS[str(series["controller_name"])]
+            columns[name] = task_axis_columns(stem, unit, axes[:series[name].shape[1]])
+    return {name: columns[name] for name in SERIES_ORDER if name in series}
+
+
+__all__ = ["timeseries", "series_columns", "task_axis_columns", "SERIES_ORDER", "FEEDBACK_UNITS", "CSV_FORMAT"]
