@@ -14,8 +14,8 @@ import timeit
 from auvms_drake.control.fuzzy import infer_scalar
 from profiling import CallCounter
 from bench_io import machine_info, reference_workload_s, save_and_print
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import advance, build_simulation
 from auvms_drake.planar.task_space import task_terms
 
 
@@ -32,7 +32,7 @@ def count_calls(duration, controller, implementation):
     """Callbacks per Python system over `duration`, counted in a separate untimed run."""
     scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}", f"controller.implementation={implementation}"])
     sim = build_simulation(scenario, controller=controller)
-    with CallCounter(sim.handles.python_systems) as counter:
+    with CallCounter(sim.station.python_systems + (sim.control.python_systems if sim.control else [])) as counter:
         advance(sim, duration)
     return counter.counts
 

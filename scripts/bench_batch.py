@@ -19,7 +19,7 @@ import time
 from auvms_drake.studies.batch import execute
 from bench_io import machine_info, save_and_print
 from auvms_drake.studies.montecarlo import montecarlo_specs
-from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.scenario import apply_overrides, load_scenario
 
 
 def throughput(specs, workers):

@@ -43,8 +43,8 @@ import time
 from pydrake.systems.analysis import SimulatorConfig
 
 from bench_io import machine_info, reference_workload_s
-from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import build_vehicle_simulation
+from auvms_drake.scenario import load_scenario
+from auvms_drake.simulation import build_simulation
 
 SCENARIO = "bluerov2_heavy_alpha"
 WRENCH_B = [20.0, 5.0, -10.0, 0.0, 0.5, 0.2]  # saturates nothing; every thruster works
@@ -97,7 +97,7 @@ def _settings(s):
 
 
 def measure(duration, variant):
-    sim = build_vehicle_simulation(scenario(variant))
+    sim = build_simulation(scenario(variant))
     sim.simulator.Initialize()
     reference = reference_workload_s()
     start = time.perf_counter()
@@ -117,7 +117,7 @@ def measure(duration, variant):
 
 def profile_shares(duration, variant):
     """Cumulative time per Python system's output function, as a share of AdvanceTo."""
-    sim = build_vehicle_simulation(scenario(variant))
+    sim = build_simulation(scenario(variant))
     sim.simulator.Initialize()
     profiler = cProfile.Profile()
     profiler.enable()

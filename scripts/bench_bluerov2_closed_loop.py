@@ -40,8 +40,8 @@ import time
 
 from bench_io import machine_info, reference_workload_s, save_and_print
 from profiling import CallCounter
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.vehicle.simulation import build_vehicle_simulation
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import build_simulation
 
 SCENARIO = "bluerov2_heavy_alpha"
 LAWS = "proposed,nl-pid,l-pid"
@@ -66,7 +66,7 @@ def load_average():
 
 
 def timed_run(scenario, law, duration):
-    sim = build_vehicle_simulation(scenario, controller=law)
+    sim = build_simulation(scenario, controller=law)
     simulator = sim.simulator
     simulator.Initialize()
     start = time.perf_counter()
@@ -78,7 +78,7 @@ def timed_run(scenario, law, duration):
 
 
 def call_counts(scenario, law, duration):
-    sim = build_vehicle_simulation(scenario, controller=law)
+    sim = build_simulation(scenario, controller=law)
     sim.simulator.Initialize()
     with CallCounter(python_systems(sim.diagram)) as counter:
         sim.simulator.AdvanceTo(duration)

@@ -7,7 +7,7 @@ Each repeat also times a fixed pure-Python loop just before it runs
 (`reference_loop_s`): the machine's speed drifts, and this tells a slow phase of the
 machine from a slow build.
 
---implementation sets the scenario's water.implementation (planar_fast, general, fused;
+--implementation sets the scenario's water.implementation (planar_fast, separate, fused;
 docs/modeling.md, section 5.1) and then saves to bench_plant_<implementation>.json.
 
     python scripts/bench_plant.py [--repeat 3] [--duration 180] [--implementation NAME] [--out FILE]
@@ -19,8 +19,9 @@ import time
 
 from profiling import CallCounter
 from bench_io import machine_info, reference_workload_s, save_and_print
-from auvms_drake.scenario_io import WATER_IMPLEMENTATIONS, apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.scenario.tree import WATER_IMPLEMENTATIONS
+from auvms_drake.simulation import advance, build_simulation
 
 
 def measure(duration, implementation=None):
@@ -45,7 +46,7 @@ def count_calls(duration, implementation=None):
     """Callbacks per Python system over `duration`, counted in a separate untimed run."""
     overrides = [f"duration={duration}"] + ([f"water.implementation={implementation}"] if implementation else [])
     sim = build_simulation(apply_overrides(load_scenario("paper"), overrides))
-    with CallCounter(sim.handles.python_systems) as counter:
+    with CallCounter(sim.station.python_systems + (sim.control.python_systems if sim.control else [])) as counter:
         advance(sim, duration)
     return counter.counts
 

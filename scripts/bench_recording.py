@@ -15,9 +15,9 @@ import pathlib
 import time
 
 from bench_io import machine_info, reference_workload_s, save_and_print
-from auvms_drake.runner import simulate_run
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.report.visualization import LiveView, recording_html, start_meshcat
+from auvms_drake.simulation import simulate_run
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.report.recording import LiveView, recording_html, start_meshcat
 
 
 def main():

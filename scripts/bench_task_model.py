@@ -4,8 +4,8 @@ One "sample" is what the controller diagram asks of the block every 10 ms: new m
 q, v (so the cache is recomputed), the six outputs read, and the posture-integral update.
 Measured for
 - planar_hand: planar/task_model.NominalTaskModel (closed-form scalar math, the paper's plant);
-- planar_general: PlantTaskModel on the planar URDF (planar_hydro_bodies, factor 0.8,
-  joint friction), which gives the same outputs (tests/test_general_task_model.py);
+- planar_general: PlantTaskModel on the paper scenario (its water bodies, factor 0.8, joint
+  friction), which gives the same outputs (tests/test_general_task_model.py);
 - rov_point, rov_pose: PlantTaskModel on the BlueROV2 Heavy + arm (nq 11, nv 10, six water
   bodies, factor 0.8), 3-axis point task and 6-axis pose task;
 and the pure function calls underneath (task_terms; GeneralTaskModel.terms). Best of
@@ -23,42 +23,42 @@ import time
 import numpy as np
 
 from bench_io import machine_info, reference_workload_s, save_and_print
-from auvms_drake.control.general_task import GeneralTaskModel
-from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms
+from pydrake.systems.framework import DiagramBuilder
+
 from auvms_drake.control.plant_task_model import PlantTaskModel
-from auvms_drake.control.posture import Posture
-from auvms_drake.control.task_kinematics import EndEffectorTask
-from auvms_drake.planar.task_space import NominalModel, task_terms
-from auvms_drake.planar.general_water import planar_hydro_bodies
-from auvms_drake.planar.kinematics import RigidBodyParams
-from auvms_drake.planar.task_model import NominalTaskModel
-from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import add_model, scenario_plant
+from auvms_drake.control.task_axes import task_axes
+from auvms_drake.planar.task_space import task_terms
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation.controller import general_task_model, make_controller
+from auvms_drake.simulation.station import add_auvms
 
 OUTPUTS = ("mu", "mu_dot", "task_inertia", "task_bias", "jacobian", "null_space_force")
 
 
+def _station(name, overrides=()):
+    scenario = apply_overrides(load_scenario(name), list(overrides))
+    return scenario, add_auvms(DiagramBuilder(), scenario)
+
+
 def planar_blocks():
-    s = load_scenario("paper")
-    c, ns, params = s.controller, s.controller.null_space, RigidBodyParams()
-    q_nom = [0.0, 0.0, s.initial.psi, s.initial.th1, s.initial.th2]
-    hand_model = NominalModel.from_plant(params, s.drag, s.added_mass, s.joint_friction, c.uncertainty, c.uncertainty_factors)
-    hand = NominalTaskModel(hand_model, q_nom[2:], ns.kp, ns.kd, ns.ki, ns.integral_limit, s.control_period)
-    nominal = NominalPlant(add_planar_auvms, planar_hydro_bodies(s.drag, s.added_mass, params), factor=c.uncertainty,
-                           joint_friction=JointFrictionModel.from_config(["th1", "th2"], s.joint_friction))
-    posture = Posture(nominal.plant, q_nom, ns.kp, ns.kd, ns.ki, ns.integral_limit)
-    model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, "end_effector", axes="xy"), posture)
-    pure_hand = lambda q, v, I: task_terms(hand_model, q.tolist(), v.tolist(), q_nom[2:], ns.kp, ns.kd, I.tolist(), ns.ki)  # noqa: E731
-    return hand, PlantTaskModel(model, s.control_period), np.array(q_nom), pure_hand, model
+    """The planar hand block (the paper scenario's controller on the fast path) and the
+    general block on the same scenario, with the pure functions under each."""
+    s, station = _station("paper")
+    control = make_controller(s, "proposed", station)
+    hand = control.diagram.GetSubsystemByName("nominal_task_model")
+    hand_model = control.model
+    q_nom = np.asarray(station.q0)
+    p = s.controller.posture
+    kp, kd, ki = [p.attitude_kp[2], *p.joint_kp * 2], [p.attitude_kd[2], *p.joint_kd * 2], [p.attitude_ki[2], *p.joint_ki * 2]
+    model = general_task_model(s, station, task_axes("position", "planar"))
+    pure_hand = lambda q, v, I: task_terms(hand_model, q.tolist(), v.tolist(), q_nom[2:].tolist(), kp, kd, I.tolist(), ki)  # noqa: E731
+    return hand, PlantTaskModel(model, s.controller.period), q_nom, pure_hand, model
 
 
 def rov_block(pose):
-    s = load_scenario("bluerov2_heavy_alpha")
-    _, _, q0, bodies = scenario_plant(s)
-    nominal = NominalPlant(lambda p: add_model(p, s.model), bodies, factor=0.8, rho=s.water.density)
-    posture = Posture(nominal.plant, q0, [4.0] * 7, [4.0] * 7, [2.0] * 7)
-    model = GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, s.model.tool_frame, pose=pose), posture)
-    return PlantTaskModel(model, 0.01), q0, model
+    s, station = _station("bluerov2_pose" if pose else "bluerov2_heavy_alpha")
+    model = general_task_model(s, station, task_axes(s.controller.task, "floating"))
+    return PlantTaskModel(model, 0.01), np.asarray(station.q0), model
 
 
 def states(q0, n, rng, quaternion):

@@ -31,8 +31,8 @@ import numpy as np
 from pydrake.systems.analysis import SimulatorConfig
 
 from bench_io import machine_info, save_and_print
-from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import build_vehicle_simulation, vehicle_timeseries
+from auvms_drake.scenario import load_scenario
+from auvms_drake.simulation import build_simulation, timeseries
 
 REFERENCE_STEP = 0.001
 
@@ -43,12 +43,12 @@ def run(step, duration, implementation):
     s.sensors.noise_enabled = False
     s.log_period = 0.1
     s.simulator = SimulatorConfig(integration_scheme="runge_kutta3", max_step_size=step, use_error_control=False)
-    sim = build_vehicle_simulation(s)
+    sim = build_simulation(s)
     sim.simulator.Initialize()
     start = time.perf_counter()
     sim.simulator.AdvanceTo(duration)
     wall = time.perf_counter() - start
-    series = vehicle_timeseries(sim)
+    series = timeseries(sim)
     integrator = sim.simulator.get_integrator()
     return series, {"wall_time_s": round(wall, 3), "steps": integrator.get_num_steps_taken(),
                     "derivative_evaluations": integrator.get_num_derivative_evaluations()}
@@ -97,7 +97,7 @@ def main():
         return 2
     ref, ref_cost = run(REFERENCE_STEP, args.duration, args.implementation)
     s = load_scenario("bluerov2_heavy_alpha")
-    sim = build_vehicle_simulation(s)
+    sim = build_simulation(s)
     layout = sim.layout
     reference_motion = {
         "vehicle_travel_m": float(np.linalg.norm(ref["p_WBo"][-1] - ref["p_WBo"][0])),
@@ -107,7 +107,7 @@ def main():
     results = {}
     for h in args.steps:
         cand, cost = run(h, args.duration, args.implementation)
-        results[f"{h * 1000:g} ms"] = {"step_s": h, **cost, "error": errors(ref, cand, layout.vehicle_q, layout.joint_q, args.check_time)}
+        results[f"{h * 1000:g} ms"] = {"step_s": h, **cost, "error": errors(ref, cand, layout.base.q, layout.joint_q, args.check_time)}
     save_and_print({
         "benchmark": "bluerov2_heavy_alpha: fixed-step RK3 against RK3 at 1 ms (sensor noise off, log 10 Hz)",
         "duration_s": args.duration,

@@ -1,7 +1,7 @@
 """Open-loop BlueROV2 Heavy + 4-DOF arm in water: a constant body wrench for 10 s.
 
-Builds, in one DiagramBuilder (auvms_drake/vehicle/open_loop.py): the plant from
-models/bluerov2_heavy_alpha.urdf; water (buoyancy, drag, exact added mass of the vehicle and
+Runs the shipped scenario bluerov2_heavy_alpha open loop (auvms_drake/simulation: the same
+builder as every run): the plant from models/bluerov2_heavy_alpha.urdf; water (buoyancy, drag, exact added mass of the vehicle and
 the five arm links, auvms_drake.water.add_water) with the trim float of
 docs/vehicles/bluerov2_heavy_reach_alpha.md section 8.5; 8 thrusters (allocation of the body
 wrench, T200 limits, 0.1 s lag, Drake Propeller); a seeded 3-D Gauss-Markov current; a
@@ -69,42 +69,39 @@ def main(argv=None):
         print(f"error: the folder of {args.meshcat_html} does not exist", file=sys.stderr)
         return 2
 
-    from auvms_drake.vehicle.open_loop import OpenLoopOptions, build_bluerov2_open_loop
+    from auvms_drake.errors import SimulationDiverged
+    from auvms_drake.scenario import apply_overrides, load_scenario
+    from auvms_drake.simulation import advance, build_simulation, timeseries
 
-    meshcat = None
-    if args.meshcat_html:
-        from pydrake.geometry import Meshcat, MeshcatParams
-
-        meshcat = Meshcat(MeshcatParams(host="localhost", port=0))
-    sim = build_bluerov2_open_loop(OpenLoopOptions(wrench_B=list(args.wrench), seed=args.seed), meshcat=meshcat)
+    scenario = apply_overrides(load_scenario("bluerov2_heavy_alpha"),
+                               [f"open_loop.wrench_B={list(args.wrench)}", f"seed={args.seed}", f"duration={args.duration!r}"])
+    sim = build_simulation(scenario)  # open loop: the scenario's constant commands
     names = [n.replace("bluerov2_heavy_alpha_", "") for n in sim.plant.GetPositionNames()]
+    trim = sim.station.trim
     print(f"nq = {sim.plant.num_positions()}, nv = {sim.plant.num_velocities()}; "
-          f"trim float {sim.trim[0] * 1e3:.3f} L at x = {sim.trim[1][0]:.3f} m")
-    if meshcat is not None:
-        meshcat.StartRecording()
+          f"trim float {trim[0] * 1e3:.3f} L at x = {trim[1][0]:.3f} m")
     try:
-        sim.simulator.AdvanceTo(args.duration)
-    except RuntimeError as err:
-        print(f"error: simulation failed at t = {sim.simulator.get_context().get_time():.3f} s: {err}", file=sys.stderr)
+        advance(sim, args.duration)
+    except SimulationDiverged as err:
+        print(f"error: {err}", file=sys.stderr)
         return 1
-    q = sim.plant.GetPositions(sim.plant_context())
-    if not np.isfinite(q).all():
-        print(f"error: state not finite at t = {args.duration} s", file=sys.stderr)
-        return 1
-    sensors_context = sim.sensors.GetMyContextFromRoot(sim.simulator.get_context())
-    q_meas = sim.sensors.GetOutputPort("q_measured").Eval(sensors_context)
+    context = sim.simulator.get_context()
+    q = sim.plant.GetPositions(sim.plant.GetMyContextFromRoot(context))
+    q_meas = sim.station.outputs["q_measured"].Eval(sim.station.sensors.GetMyContextFromRoot(context))
     print(f"after {args.duration:g} s with wrench_B = {list(args.wrench)}:")
     print("true:")
     print(describe(q, names))
     print("measured (lag + noise):")
     print(describe(q_meas, names))
-    if meshcat is not None:
-        meshcat.StopRecording()
-        meshcat.PublishRecording()
-        # whole or not at all: write a temporary file beside the target, then rename
+    if args.meshcat_html:
+        from auvms_drake.report.recording import recording_html
+
+        # A replay of the logged run (nothing visual is in the simulated diagram); whole or
+        # not at all: a temporary file beside the target, then renamed.
+        page = recording_html(scenario, "none", timeseries(sim))
         folder = os.path.dirname(os.path.abspath(args.meshcat_html))
         with tempfile.NamedTemporaryFile("w", dir=folder, delete=False, suffix=".tmp") as tmp:
-            tmp.write(meshcat.StaticHtml())
+            tmp.write(page)
         os.replace(tmp.name, args.meshcat_html)
         print(f"wrote {args.meshcat_html}")
     return 0

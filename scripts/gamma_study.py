@@ -50,9 +50,9 @@ import pathlib
 
 import numpy as np
 
-from auvms_drake.report.figures import save_figure
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation, timeseries, tracking_metrics
+from auvms_drake.report.plotting import save_figure
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import advance, build_simulation, timeseries, tracking_metrics
 from auvms_drake.planar.task_space import task_terms
 
 LAWS = ("l-pid", "nl-pid", "proposed")
@@ -88,7 +88,7 @@ def rate(args):
     gammas = [float(g) for g in args.gammas.split(",")]
     laws = args.laws.split(",")
     duration = args.duration
-    h = load_scenario("paper").control_period
+    h = load_scenario("paper").controller.period
     results, curves = [], {}
     for law in laws:
         for gamma in gammas:
@@ -166,12 +166,21 @@ def _rate_figure(curves, laws, gammas, out):
     save_figure(fig, out / "fig_estimator_rate.png")
 
 
+def _no_thruster_lag() -> str:
+    """The override that takes every thruster's lag out (the lags are per thruster)."""
+    import dataclasses
+    import json
+
+    units = [{**dataclasses.asdict(u), "time_constant": 0.0} for u in load_scenario("paper").thrusters.units]
+    return "thrusters.units=" + json.dumps(units)
+
+
 ABLATIONS = {
     "as in the paper scenario": [],
-    "no thruster lag": ["thrusters.time_constant=0"],
-    "no joint-motor lag": ["joint_motors.time_constant=0"],
+    "no thruster lag": [_no_thruster_lag()],
+    "no joint-motor lag": ["joints.motors.time_constant=0"],
     "no sensor lag": ["sensors.dynamics_enabled=false"],
-    "no sensor or motor lag": ["sensors.dynamics_enabled=false", "joint_motors.time_constant=0"],
+    "no sensor or motor lag": ["sensors.dynamics_enabled=false", "joints.motors.time_constant=0"],
 }
 
 
@@ -449,13 +458,13 @@ def loop_matrix(law, gamma, m, m_hat, tau_act, tau_sensor, h, scenario):
 def loop(args):
     out = pathlib.Path(args.out)
     scenario = load_scenario("paper")
-    h = scenario.control_period
-    tau_s = scenario.sensors.time_constant_v[0]
+    h = scenario.controller.period
+    tau_s = scenario.sensors.time_constant_v
     gammas = np.unique(np.round(np.geomspace(1, 400, 400), 2))
     # True task inertia eigenvalues along the paper run ~1.25 and ~4.06 kg; the model's 0.8 of
     # them. The end effector's response to a task force comes through the joint motors
     # (99.5 % of it; the hull's share is 0.2-0.5 %), so their lag is the actuator lag here.
-    tau_m = scenario.joint_motors.time_constant
+    tau_m = scenario.joints.motors.time_constant
     cases = [(m, tau, ts) for m in (1.25, 4.06) for tau, ts in ((tau_m, tau_s), (0.0, tau_s), (tau_m, 0.0), (0.0, 0.0))]
     results = []
     for law in LAWS:

@@ -12,8 +12,8 @@ import pathlib
 import numpy as np
 
 from bench_io import machine_info, save_and_print
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation, timeseries
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import advance, build_simulation, timeseries
 
 SETTINGS = {
     "rk3, error control 1e-4": ["simulator.use_error_control=true"],
@@ -25,7 +25,7 @@ REFERENCE = ["simulator.integration_scheme=runge_kutta5", "simulator.use_error_c
 
 
 def simulate(duration, overrides):
-    push = ["open_loop.body_wrench_B=[30, -20, 3]", "open_loop.joint_torques=[0.5, -0.3]"]
+    push = ["open_loop.wrench_B=[30, -20, 0, 0, 0, 3]", "open_loop.joint_torques=[0.5, -0.3]"]
     scenario = apply_overrides(load_scenario("paper"), [f"duration={duration}"] + push + overrides)
     sim = build_simulation(scenario)
     wall = advance(sim, duration)
@@ -42,7 +42,7 @@ def main():
     for name, overrides in SETTINGS.items():
         wall, series, evals = simulate(args.duration, overrides)
         rows[name] = {
-            "max_end_effector_error_m": float(np.abs(series["ee"] - reference["ee"]).max()),
+            "max_end_effector_error_m": float(np.abs(series["p_WT"] - reference["p_WT"]).max()),
             "max_joint_error_rad": float(np.abs(series["q"][:, 3:] - reference["q"][:, 3:]).max()),
             "wall_time_s": wall,
             "derivative_evaluations": evals,

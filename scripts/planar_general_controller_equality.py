@@ -1,4 +1,4 @@
-"""Measures issue 11, item 5: the paper scenario through the general controller blocks
+"""The paper scenario through the general controller blocks
 (controller.task_model = general: the plant-based task model and force split that serve
 any AUVMS) against the planar fast path, over the whole 180 s run, every law.
 
@@ -15,8 +15,8 @@ import pathlib
 import numpy as np
 
 from bench_io import machine_info, save_and_print
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation, timeseries, tracking_metrics
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import advance, build_simulation, timeseries, tracking_metrics
 
 
 def run(law, task_model, duration):
@@ -37,7 +37,8 @@ def main():
         general, wall_general = run(law, "general", args.duration)
         a, b = tracking_metrics(planar), tracking_metrics(general)
         laws[law] = {
-            "max_abs_difference": {k: float(np.max(np.abs(planar[k] - general[k]))) for k in planar},
+            "max_abs_difference": {k: float(np.max(np.abs(planar[k] - general[k]))) for k in planar
+                                   if np.asarray(planar[k]).dtype.kind == "f"},
             "table2_planar": a,
             "table2_general": b,
             "table2_equal_to_4_significant_digits": all(

@@ -5,7 +5,7 @@ Measures (and saves as JSON, default scripts/results/planar_water_equality.json)
 1. open loop, 20 s, the paper scenario with every effect on, `--controller none` with a
    constant body wrench and joint torques, in the constant and in a Gauss-Markov current:
    the largest absolute difference of every logged channel between
-   `water.implementation` general (and fused) and planar_fast;
+   `water.implementation` separate (and fused) and planar_fast;
 2. closed loop, the paper's Table 2 (three controllers, 180 s): the metrics of each
    implementation and their largest relative difference.
 
@@ -19,13 +19,13 @@ import time
 import numpy as np
 
 from bench_io import machine_info, save_and_print
-from auvms_drake.runner import simulate_run
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import advance, build_simulation, timeseries
+from auvms_drake.simulation import simulate_run
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import advance, build_simulation, timeseries
 
-OPEN_LOOP = ["open_loop.body_wrench_B=[30.0, -20.0, 5.0]", "open_loop.joint_torques=[1.0, -0.5]"]
+OPEN_LOOP = ["open_loop.wrench_B=[30.0, -20.0, 0.0, 0.0, 0.0, 5.0]", "open_loop.joint_torques=[1.0, -0.5]"]
 CURRENTS = {"constant": "paper", "gauss_markov": "gauss_markov"}
-GENERAL = ("general", "fused")
+GENERAL = ("separate", "fused")
 
 
 def open_loop_series(scenario_name, implementation, duration):
@@ -46,7 +46,8 @@ def open_loop_differences(duration):
             series, wall = open_loop_series(scenario_name, implementation, duration)
             out[current]["wall_time_s"][implementation] = wall
             out[current][implementation] = {
-                name: float(np.max(np.abs(np.asarray(series[name]) - np.asarray(values)))) for name, values in reference.items()
+                name: float(np.max(np.abs(np.asarray(series[name]) - np.asarray(values))))
+                for name, values in reference.items() if np.asarray(values).dtype.kind == "f"
             }
     return out
 
@@ -59,7 +60,7 @@ def _flatten(metrics, prefix=""):
             yield f"{prefix}{key}", value
 
 
-def table2_differences(duration, implementations=("planar_fast", "general")):
+def table2_differences(duration, implementations=("planar_fast", "separate")):
     out = {}
     for controller in ("l-pid", "nl-pid", "proposed"):
         runs = {}
@@ -87,7 +88,7 @@ def main():
     parser.add_argument("--out", default=str(pathlib.Path(__file__).parent / "results" / "planar_water_equality.json"))
     args = parser.parse_args()
     result = {
-        "what": "planar AUVMS: water.implementation general / fused against planar_fast",
+        "what": "planar AUVMS: water.implementation separate / fused against planar_fast",
         "open_loop": {"duration_s": args.duration, "commands": OPEN_LOOP, "max_abs_difference": open_loop_differences(args.duration)},
     }
     if not args.no_table2:

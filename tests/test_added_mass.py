@@ -1,13 +1,39 @@
 """Added mass: exact body-frame accelerations, the Munk moment, and energy."""
 
+import copy
+
 import numpy as np
 import pytest
 
 from auvms_drake.planar import kinematics
-from auvms_drake.simulate import build_simulation
+from auvms_drake.scenario import load_scenario, validate
+from auvms_drake.scenario.tree import Coefficients
+from auvms_drake.simulation import build_simulation
 from conftest import make_scenario, plant_acceleration, run
 
 PAPER = (30.0, 80.0, 30.0)
+# The paper scenario's link centres, where their water coefficients act (p_BoBr_B).
+LINK_CENTRES = {"link1": [0.15, 0.0, 0.0], "link2": [0.1, 0.0, 0.0]}
+
+
+def _fossen6(a):
+    """[a11, a22, a66] (surge, sway, yaw) as a Fossen-order diagonal [u, v, w, p, q, r]."""
+    return [float(a[0]), float(a[1]), 0.0, 0.0, 0.0, float(a[2])]
+
+
+def with_water(scenario, hull=PAPER, links=None, drag=False):
+    """The scenario with added mass `hull` on the hull and `links` ({name: [a11, a22, a66]})
+    on the links as its water bodies; drag: the paper's damping too (its water.bodies)."""
+    if drag:
+        bodies = copy.deepcopy(load_scenario("paper").water.bodies)
+    else:
+        bodies = [Coefficients(body="hull")] + [Coefficients(body=name, p_BoBr_B=list(p)) for name, p in LINK_CENTRES.items()]
+    links = links or {}
+    for body in bodies:
+        body.added_mass = _fossen6(hull if body.body == "hull" else links.get(body.body, (0.0, 0.0, 0.0)))
+    scenario.water.bodies = bodies
+    validate(scenario)
+    return scenario
 
 
 def _hull_jacobian(psi):
@@ -18,12 +44,12 @@ def _hull_jacobian(psi):
 def _initial_acceleration(scenario):
     """The built simulation and the plant's v' at t = 0."""
     sim = build_simulation(scenario)
-    sim.simulator.Initialize()
+    sim.simulator.Initialize()  # no time is simulated: the accelerations at t = 0
     return sim, plant_acceleration(sim)
 
 
 def _augmented_mass(sim, hull_added):
-    plant = sim.handles.plant
+    plant = sim.plant
     context = plant.GetMyContextFromRoot(sim.simulator.get_context())
     q = plant.GetPositions(context)
     J = _hull_jacobian(q[2])
@@ -36,12 +62,10 @@ def test_body_frame_acceleration_from_rest_is_yaw_independent_and_exact(scale):
     wrench_B = np.array([40.0, 30.0, 5.0])
     body_acc = []
     for psi in (0.0, 0.6, 2.0):
-        scenario = make_scenario(
-            "added_mass.enabled=true",
-            f"added_mass.hull={list(added)}",
-            f"initial.psi={psi}",
-            f"open_loop.body_wrench_B={wrench_B.tolist()}",
-        )
+        scenario = with_water(make_scenario(
+            f"initial.rpy_WB=[0.0, 0.0, {psi}]",
+            f"open_loop.wrench_B=[{wrench_B[0]}, {wrench_B[1]}, 0, 0, 0, {wrench_B[2]}]",
+        ), hull=added)
         sim, vdot = _initial_acceleration(scenario)
         M_aug, J = _augmented_mass(sim, added)
         expected = np.linalg.solve(M_aug, J.T @ wrench_B)
@@ -60,15 +84,15 @@ def test_munk_moment_sign_and_size():
     u, v = 0.5, 0.2
     for psi in (0.0, 0.6):
         c, s = np.cos(psi), np.sin(psi)
-        scenario = make_scenario(
-            "added_mass.enabled=true",
-            f"initial.psi={psi}",
-            f"initial.v=[{c * u - s * v}, {s * u + c * v}, 0, 0, 0]",
-        )
+        scenario = with_water(make_scenario(
+            f"initial.rpy_WB=[0.0, 0.0, {psi}]",
+            f"initial.twist_B=[{u}, {v}, 0, 0, 0, 0]",  # the body velocity (u, v) at heading psi
+        ))
         sim, vdot = _initial_acceleration(scenario)
         M_aug, _ = _augmented_mass(sim, PAPER)
-        plant = sim.handles.plant
+        plant = sim.plant
         ctx = plant.GetMyContextFromRoot(sim.simulator.get_context())
+        np.testing.assert_allclose(plant.GetVelocities(ctx)[:2], [c * u - s * v, s * u + c * v], atol=1e-15)  # in W
         # Everything except the inertial reaction: (M + K) v' + C v = water's velocity force.
         water = M_aug @ vdot + plant.CalcBiasTerm(ctx)
         munk = water[2]
@@ -89,6 +113,8 @@ def _kinetic_energy(series, added, relative=False):
     return np.array(energy)
 
 
+# v = [0.3, -0.2, 0.2, 0.5, -0.4] at heading 0: the body velocity and the joint rates.
+INITIAL_V = ["initial.twist_B=[0.3, -0.2, 0, 0, 0, 0.2]", "initial.joint_velocities=[0.5, -0.4]"]
 ACCURATE = [
     "simulator.integration_scheme=runge_kutta5",
     "simulator.accuracy=1e-12",
@@ -100,10 +126,7 @@ ACCURATE = [
 @pytest.mark.parametrize("scale", [1.0, 3.0])
 def test_energy_conserved_without_dissipation(scale):
     added = [scale * a for a in PAPER]
-    scenario = make_scenario(
-        "added_mass.enabled=true", f"added_mass.hull={added}",
-        "initial.v=[0.3, -0.2, 0.2, 0.5, -0.4]", "duration=10", *ACCURATE,
-    )
+    scenario = with_water(make_scenario(*INITIAL_V, "duration=10", *ACCURATE), hull=added)
     _, series = run(scenario)
     energy = _kinetic_energy(series, added)
     assert np.max(np.abs(energy - energy[0])) / energy[0] < 1e-8
@@ -111,20 +134,20 @@ def test_energy_conserved_without_dissipation(scale):
 
 
 def test_energy_of_motion_relative_to_water_conserved_in_a_current():
-    scenario = make_scenario(
-        "added_mass.enabled=true", "current=!ConstantCurrent {velocity_W: [0.2, 0.1]}",
-        "initial.v=[0.3, -0.2, 0.2, 0.5, -0.4]", "duration=10", *ACCURATE,
-    )
+    scenario = with_water(make_scenario(
+        "current=!ConstantCurrent {velocity_W: [0.2, 0.1, 0.0]}", *INITIAL_V, "duration=10", *ACCURATE,
+    ))
     _, series = run(scenario)
     energy = _kinetic_energy(series, PAPER, relative=True)
     assert np.max(np.abs(energy - energy[0])) / energy[0] < 1e-8
 
 
 def test_energy_never_increases_with_damping():
-    scenario = make_scenario(
-        "added_mass.enabled=true", "drag.enabled=true", "joint_friction.enabled=true",
-        "initial.v=[0.5, -0.3, 0.4, 1.0, -1.0]", "duration=10", *ACCURATE,
-    )
+    scenario = with_water(make_scenario(
+        "joints.friction.enabled=true",
+        # v = [0.5, -0.3, 0.4, 1.0, -1.0] at heading 0
+        "initial.twist_B=[0.5, -0.3, 0, 0, 0, 0.4]", "initial.joint_velocities=[1.0, -1.0]", "duration=10", *ACCURATE,
+    ), drag=True)
     _, series = run(scenario)
     energy = _kinetic_energy(series, PAPER)
     assert np.all(np.diff(energy) <= 1e-12 * energy[0])
@@ -134,10 +157,7 @@ def test_energy_never_increases_with_damping():
 def test_energy_conserved_with_added_mass_on_the_links_too():
     """The general path (link added mass, strip-theory size) is exact as well."""
     links = {"link1": [0.3, 0.9, 0.005], "link2": [0.1, 0.4, 0.002]}
-    scenario = make_scenario(
-        "added_mass.enabled=true", f"added_mass.link1={links['link1']}", f"added_mass.link2={links['link2']}",
-        "initial.v=[0.3, -0.2, 0.2, 0.5, -0.4]", "duration=5", *ACCURATE,
-    )
+    scenario = with_water(make_scenario(*INITIAL_V, "duration=5", *ACCURATE), links=links)
     _, series = run(scenario)
     params = kinematics.RigidBodyParams()
     energy = []

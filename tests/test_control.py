@@ -4,64 +4,86 @@ import numpy as np
 import pytest
 
 from auvms_drake.control.control_law import TaskSpaceControlLaw
-from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimator, DisturbanceEstimatorConfig
 from auvms_drake.control.fuzzy import infer_scalar
-from auvms_drake.control.fuzzy_pid import FuzzyPID
-from auvms_drake.planar.kinematics import RigidBodyParams, forward_kinematics, jacobian, jacobian_dot_times_v
+from auvms_drake.control.fuzzy_pid import FuzzyPID, FuzzyPIDConfig
+from auvms_drake.planar.kinematics import forward_kinematics, jacobian, jacobian_dot_times_v
+from auvms_drake.planar.parameters import fast_path_parameters
 from auvms_drake.planar.redundancy import RedundancyResolution
-from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig
-from auvms_drake.simulate import build_simulation, tracking_metrics
 from auvms_drake.planar.task_space import NominalModel, task_terms
-from conftest import make_scenario, plant_acceleration
+from auvms_drake.simulation import build_simulation, tracking_metrics
+from auvms_drake.simulation.plant_model import scenario_plant
+from conftest import make_scenario, plant_acceleration, run, without_thruster_lag
 
-PAPER_PLANT = [
-    "drag.enabled=true", "added_mass.enabled=true", "joint_friction.enabled=true",
+# The paper's plant (drag, added mass, joint friction: its water bodies and joints.friction)
+# with every other effect off: still water, no disturbance, ideal sensors, no actuator lags.
+NOT_THE_PLANT = [
+    "current=!ConstantCurrent {velocity_W: [0.0, 0.0, 0.0]}", "disturbances=[]",
+    "sensors.noise_enabled=false", "sensors.dynamics_enabled=false", "joints.motors.time_constant=0.0",
 ]
 
 
-def _model(scenario, factor=1.0):
-    return NominalModel.from_plant(RigidBodyParams(), scenario.drag, scenario.added_mass, scenario.joint_friction, factor)
+def paper_plant(*overrides):
+    return without_thruster_lag(make_scenario(*NOT_THE_PLANT, *overrides, quiet=False))
 
 
-def test_nominal_model_with_no_uncertainty_is_the_plant(rng):
-    """Same acceleration as the simulated plant (drag, added mass, friction) at random states."""
+def _model(scenario, factor=1.0, factors=None):
+    """The planar nominal model of the scenario's plant (the fast path's parameters, read
+    from the model file and the water bodies), every dynamic parameter scaled by factor."""
+    sp = scenario_plant(scenario)
+    fast = fast_path_parameters(sp.plant, sp.layout.base, sp.bodies, scenario.joints.friction, sp.layout.motor_joints,
+                                "controller.task_model")
+    return NominalModel.from_plant(fast.params, fast.drag, fast.added_mass, fast.friction, factor, factors)
+
+
+@pytest.mark.parametrize("water", ["planar_fast", "separate"])
+def test_nominal_model_with_no_uncertainty_is_the_plant(rng, water):
+    """Same acceleration as the simulated plant (drag, added mass, friction) at random states,
+    with the simulation's water the planar fast path or the general systems."""
     for _ in range(5):
         q = rng.uniform(-1, 1, 5)
         v = rng.uniform(-0.5, 0.5, 5)
         torques = rng.uniform(-2, 2, 2)
-        scenario = make_scenario(
-            *PAPER_PLANT, f"initial.v={v.tolist()}", f"open_loop.joint_torques={torques.tolist()}",
-            f"initial.psi={q[2]}", f"initial.th1={q[3]}", f"initial.th2={q[4]}",
+        c, s = np.cos(q[2]), np.sin(q[2])
+        twist_B = [float(c * v[0] + s * v[1]), float(-s * v[0] + c * v[1]), 0.0, 0.0, 0.0, float(v[2])]
+        scenario = paper_plant(
+            f"water.implementation={water}", "initial.p_WT=[]", f"initial.p_WBo=[{q[0]}, {q[1]}, 0.0]",
+            f"initial.rpy_WB=[0.0, 0.0, {q[2]}]", f"initial.twist_B={twist_B}", f"initial.joint_positions={q[3:].tolist()}",
+            f"initial.joint_velocities={v[3:].tolist()}", f"open_loop.joint_torques={torques.tolist()}",
         )
         sim = build_simulation(scenario)
         sim.simulator.Initialize()
-        plant = sim.handles.plant
-        q0 = plant.GetPositions(plant.GetMyContextFromRoot(sim.simulator.get_context()))
-        M, h = _model(scenario).dynamics(q0, v)
+        plant = sim.plant
+        plant_context = plant.GetMyContextFromRoot(sim.simulator.get_context())
+        q0, v0 = plant.GetPositions(plant_context), plant.GetVelocities(plant_context)
+        np.testing.assert_allclose(q0, q, atol=1e-12)
+        np.testing.assert_allclose(v0, v, atol=1e-12)
+        M, h = _model(scenario).dynamics(q0, v0)
         tau = np.r_[0, 0, 0, torques]
         np.testing.assert_allclose(np.linalg.solve(M, tau - h), plant_acceleration(sim), atol=1e-10)
 
 
 def test_uncertainty_scales_the_model():
-    scenario = make_scenario(*PAPER_PLANT)
+    scenario = paper_plant()
     exact, nominal = _model(scenario, 1.0), _model(scenario, 0.8)
     assert nominal.params.m == pytest.approx(0.8 * exact.params.m)
     assert nominal.params.L1 == exact.params.L1  # lengths are known
     assert nominal.drag.Xuu == pytest.approx(0.8 * exact.drag.Xuu)
     assert nominal.hull_added[1] == pytest.approx(0.8 * 80.0)
-    one = NominalModel.from_plant(RigidBodyParams(), scenario.drag, scenario.added_mass, scenario.joint_friction, 1.0, {"m": 0.5})
+    one = _model(scenario, 1.0, {"m": 0.5})
     assert one.params.m == pytest.approx(62.5) and one.params.m1 == 5.0
     with pytest.raises(ValueError, match="unknown uncertain parameter"):
-        NominalModel.from_plant(RigidBodyParams(), scenario.drag, scenario.added_mass, scenario.joint_friction, 1.0, {"mass": 1})
+        _model(scenario, 1.0, {"mass": 1})
 
 
 def test_task_dynamics_and_null_space_invisibility(rng):
     """With tau = J' F + N' tau_0, the model's mu'' solves Lambda mu'' + eta = F for any tau_0."""
-    model = _model(make_scenario(*PAPER_PLANT))
+    model = _model(paper_plant())
     for _ in range(10):
         q, v = rng.uniform(-1, 1, 5), rng.uniform(-0.3, 0.3, 5)
         kp, kd = rng.uniform(0, 3, 3), rng.uniform(0, 3, 3)
         terms = task_terms(model, q, v, rng.uniform(-1, 1, 3), kp, kd)
+        # The planar kinematics with its default (Appendix A) lengths, which the URDF's are.
         np.testing.assert_allclose(terms.mu, forward_kinematics(q), atol=1e-12)
         np.testing.assert_allclose(terms.J, jacobian(q), atol=1e-12)
         F = rng.uniform(-5, 5, 2)
@@ -140,38 +162,41 @@ def test_redundancy_resolution_splits_and_rotates():
     np.testing.assert_allclose(block.GetOutputPort("joint_torques").Eval(context), tau[3:], atol=1e-14)
 
 
-IDEAL = ["current=!ConstantCurrent {velocity_W: [0.0, 0.0]}", "disturbance.enabled=false",
-         "sensors.noise_enabled=false", "sensors.dynamics_enabled=false", "thrusters.time_constant=0.0",
-         "joint_motors.time_constant=0.0", "controller.uncertainty=1.0"]
+# The paper's ideal condition (section 4.3's tuning): no current, no disturbance, no noise, no
+# actuator or sensor lag, as the shipped ideal.yaml; and here an exact model (uncertainty 1).
+IDEAL = [*NOT_THE_PLANT, "controller.uncertainty=1.0"]
+
+
+def ideal(*overrides):
+    return paper_plant(*IDEAL, *overrides)
 
 
 @pytest.mark.parametrize("law", ["proposed", "nl-pid", "l-pid"])
 def test_every_controller_meets_the_tuning_criterion_in_ideal_conditions(law):
-    """Paper, section 4.3: tuned for max error below 1 cm after the first 5 s, ideal conditions."""
-    scenario = make_scenario(*IDEAL, quiet=False)
-    sim = build_simulation(scenario, controller=law)
-    from auvms_drake.simulate import advance, timeseries
-
-    advance(sim, scenario.duration)
-    metrics = tracking_metrics(timeseries(sim), after=5.0)
+    """Paper, section 4.3: tuned for max error below 1 cm after the first 5 s, ideal conditions.
+    (The fused controller, bit-identical to the blocks (test_fused_controller.py), for speed.)"""
+    scenario = ideal("controller.implementation=fused")
+    assert scenario.duration == 180.0
+    _, series = run(scenario, scenario.duration, law)
+    metrics = tracking_metrics(series, after=5.0)
     assert metrics["x"]["max_error"] < 0.01 and metrics["y"]["max_error"] < 0.01, metrics
 
 
 def test_estimator_converges_to_an_end_effector_force_at_the_predicted_rate():
     f = np.array([3.0, -2.0])
-    scenario = make_scenario(
-        *IDEAL, "disturbance.enabled=true", "disturbance.frame=end_effector",
-        f"disturbance.constant=[{f[0]}, {f[1]}, 0, 0, 0]", "controller.estimator.s_coupling=0.0",
-        "duration=12", quiet=False,
+    # A constant world force on link2 at the end effector (the tool frame's origin on link2).
+    plant = scenario_plant(paper_plant()).plant
+    p_BoQ_B = plant.GetFrameByName("end_effector").GetFixedPoseInBodyFrame().translation().tolist()
+    assert plant.GetFrameByName("end_effector").body().name() == "link2"
+    scenario = ideal(
+        f"disturbances=[!Wrench {{body: link2, p_BoQ_B: {p_BoQ_B}, frame: world, wrench: [{f[0]}, {f[1]}, 0, 0, 0, 0]}}]",
+        "controller.estimator.s_coupling=0.0", "duration=12",
     )
-    sim = build_simulation(scenario, controller="proposed")
-    from auvms_drake.simulate import advance, timeseries
-
-    advance(sim, scenario.duration)
-    series = timeseries(sim)
+    sim, series = run(scenario, scenario.duration, "proposed")
     estimate = series["tau_dis_hat"]
     # Prediction: tau^' = Gamma Lambda^-1 (f - tau^), Lambda along the logged motion.
     model = sim.control.model
+    assert isinstance(model, NominalModel)
     gamma = np.asarray(scenario.controller.Gamma)
     predicted = [estimate[1]]
     for k in range(1, len(series["t"]) - 1):
@@ -183,22 +208,6 @@ def test_estimator_converges_to_an_end_effector_force_at_the_predicted_rate():
     assert np.linalg.norm(f - estimate[-1]) < 0.02 * gap0  # converged
 
 
-@pytest.mark.parametrize("law", ["proposed", "nl-pid", "l-pid"])
-def test_paper_scenario_end_to_end(law):
-    """The paper run (uncertain condition, the whole 180 s path) held to the paper's 1 cm:
-    max task error after the first 5 s below 0.01 m on each axis (section 4.3's criterion;
-    measured 3.2-7.3 mm in x, 2.4-2.8 mm in y, docs/control.md section 8). The first
-    seconds' start-up transient (13-24 mm for the model-based laws) is outside it. The
-    fused controller is bit-identical to the blocks (test_fused_controller.py) and faster."""
-    scenario = make_scenario("controller.implementation=fused", quiet=False)
-    assert scenario.duration == 180.0
-    sim = build_simulation(scenario, controller=law)
-    from auvms_drake.simulate import advance, timeseries
-
-    advance(sim, scenario.duration)
-    series = timeseries(sim)
-    assert np.all(np.isfinite(series["q"]))
-    assert series["t"][-1] == pytest.approx(180.0)
-    assert series["ee_desired"].shape == series["ee"].shape
-    metrics = tracking_metrics(series, after=5.0)
-    assert metrics["x"]["max_error"] < 0.01 and metrics["y"]["max_error"] < 0.01, metrics
+# The paper run end to end (the whole 180 s, every effect on, each law, held to the paper's
+# 1 cm after 5 s): tests/test_planar_general_controller.py::test_paper_scenario_end_to_end,
+# on the 180 s runs it compares the two task models with (one set of runs for both checks).

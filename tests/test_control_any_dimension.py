@@ -8,13 +8,13 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
 from auvms_drake.control.control_law import TaskSpaceControlLaw
-from auvms_drake.control.disturbance_estimator import DisturbanceEstimator, solve, upsilon_update
+from auvms_drake.control.disturbance_estimator import DisturbanceEstimator, DisturbanceEstimatorConfig, solve, upsilon_update
 from auvms_drake.control.fuzzy import infer_scalar
-from auvms_drake.control.fuzzy_pid import FuzzyPID
-from auvms_drake.control.pid import PIDFeedback
-from auvms_drake.control.trajectory3d import Trajectory3D, Trajectory3DConfig
+from auvms_drake.control.fuzzy_pid import FuzzyPID, FuzzyPIDConfig
+from auvms_drake.control.pid import PIDFeedback, PIDGains
+from auvms_drake.control.trajectory import Trajectory
 from auvms_drake.control.trajectory_source import DesiredTrajectory
-from auvms_drake.scenario import DisturbanceEstimatorConfig, FuzzyPIDConfig, PIDGains
+from auvms_drake.scenario import load_scenario
 
 # A task inertia that is neither diagonal nor symmetric: a block that mixes up rows and
 # columns, or uses only the diagonal, gives other numbers.
@@ -220,7 +220,9 @@ def test_estimator_s_coupling_offsets_the_learned_force():
 
 
 def test_desired_trajectory_outputs_a_3d_path():
-    path = Trajectory3D(Trajectory3DConfig(), [0.2, -0.1, -1.0])
+    # The BlueROV2 study's path (its scenario file), from a tool point.
+    path = Trajectory(load_scenario("bluerov2_heavy_alpha").controller.trajectory, [0.2, -0.1, -1.0])
+    assert path.dimension == 3 and path.end_time == 60.0
     block = DesiredTrajectory(path)
     assert block.GetOutputPort("mu_desired").size() == 9
     context = block.CreateDefaultContext()

@@ -17,17 +17,16 @@ from pydrake.systems.primitives import ConstantVectorSource
 from auvms_drake.control import operational_space as osp
 from auvms_drake.control.force_split import GeneralizedForceSplit
 from auvms_drake.control.general_task import GeneralTaskModel
-from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, add_planar_auvms, uncertainty_factors
+from auvms_drake.control.nominal_plant import JointFrictionModel, NominalPlant, uncertainty_factors
 from auvms_drake.control.plant_task_model import PlantTaskModel
 from auvms_drake.control.posture import Posture, rotation_vector
-from auvms_drake.planar.redundancy import split_task_force
 from auvms_drake.control.task_kinematics import EndEffectorTask
-from auvms_drake.planar.task_space import NominalModel
-from auvms_drake.planar.general_water import planar_hydro_bodies
-from auvms_drake.planar.kinematics import RigidBodyParams
+from auvms_drake.planar.parameters import fast_path_parameters
+from auvms_drake.planar.redundancy import split_task_force
 from auvms_drake.planar.task_model import NominalTaskModel
-from auvms_drake.scenario_io import load_scenario
-from auvms_drake.vehicle.simulation import add_model, scenario_plant
+from auvms_drake.planar.task_space import NominalModel
+from auvms_drake.scenario import load_scenario
+from auvms_drake.simulation.plant_model import add_model, scenario_plant
 from auvms_drake.water import add_water
 
 TOOL = "alpha_tcp"
@@ -38,8 +37,8 @@ TOOL = "alpha_tcp"
 def rov():
     """The shipped BlueROV2 Heavy + arm: its scenario, a plant, q0 and its water bodies (trimmed)."""
     s = load_scenario("bluerov2_heavy_alpha")
-    plant, _, q0, bodies = scenario_plant(s)
-    return dict(scenario=s, plant=plant, q0=q0, bodies=bodies, add=lambda p: add_model(p, s.model))
+    sp = scenario_plant(s)
+    return dict(scenario=s, plant=sp.plant, q0=sp.q0, bodies=sp.bodies, add=lambda p: add_model(p, s.model))
 
 
 def _random_state(rng, q0, spread=0.4, speed=0.4):
@@ -312,20 +311,29 @@ def test_posture_integral_is_the_clipped_forward_euler_of_the_error(rov, rng):
 # ---------------------------------------------------------------- the planar model
 def test_plant_task_model_on_the_planar_plant_equals_the_planar_hand_path(rng):
     """Paper scenario (factor 0.8, drag, added mass, joint friction): PlantTaskModel on the
-    planar URDF with planar_hydro_bodies gives NominalTaskModel's outputs to 1e-9, and the
+    planar URDF with the scenario's general water coefficients gives NominalTaskModel's
+    outputs (the fast path's parameters read from the same coefficients) to 1e-9, and the
     same posture-integral update."""
     s = load_scenario("paper")
-    c, ns, params = s.controller, s.controller.null_space, RigidBodyParams()
-    assert s.drag.enabled and s.added_mass.enabled and s.joint_friction.enabled and c.uncertainty == 0.8
+    c, p = s.controller, s.controller.posture
+    assert s.water.bodies and s.joints.friction.enabled and c.uncertainty == 0.8
+    sp = scenario_plant(s)
+    # The posture gains on [psi, th1, th2]: the heading takes the yaw gains; one joint gain fills both joints.
+    def gains(attitude, joint):
+        return [attitude[2], *(joint * 2 if len(joint) == 1 else joint)]
+
+    kp, kd, ki = gains(p.attitude_kp, p.joint_kp), gains(p.attitude_kd, p.joint_kd), gains(p.attitude_ki, p.joint_ki)
+    assert len(kp) == len(kd) == len(ki) == 3
+    fast = fast_path_parameters(sp.plant, sp.layout.base, sp.bodies, s.joints.friction, sp.layout.motor_joints, "test")
     hand = NominalTaskModel(
-        NominalModel.from_plant(params, s.drag, s.added_mass, s.joint_friction, c.uncertainty, c.uncertainty_factors),
-        [0.1, 0.7, -1.4], ns.kp, ns.kd, ns.ki, ns.integral_limit, s.control_period,
+        NominalModel.from_plant(fast.params, fast.drag, fast.added_mass, fast.friction, c.uncertainty, c.uncertainty_factors),
+        [0.1, 0.7, -1.4], kp, kd, ki, p.integral_limit, c.period,
     )
-    nominal = NominalPlant(add_planar_auvms, planar_hydro_bodies(s.drag, s.added_mass, params), factor=c.uncertainty,
-                           joint_friction=JointFrictionModel.from_config(["th1", "th2"], s.joint_friction))
-    posture = Posture(nominal.plant, [0.0, 0.0, 0.1, 0.7, -1.4], ns.kp, ns.kd, ns.ki, ns.integral_limit)
+    nominal = NominalPlant(lambda plant: add_model(plant, s.model), sp.bodies, factor=c.uncertainty, rho=s.water.density,
+                           joint_friction=JointFrictionModel.from_config(["th1", "th2"], s.joints.friction))
+    posture = Posture(nominal.plant, [0.0, 0.0, 0.1, 0.7, -1.4], kp, kd, ki, p.integral_limit)
     general = PlantTaskModel(GeneralTaskModel(nominal, EndEffectorTask(nominal.plant, "end_effector", axes="xy"), posture),
-                             s.control_period)
+                             c.period)
     for _ in range(8):
         q, v = rng.uniform(-2, 2, 5), rng.uniform(-0.6, 0.6, 5)
         integral = rng.uniform(-1, 1, 3)
@@ -373,7 +381,8 @@ def test_split_body_wrench_and_joint_torques_give_the_generalized_force_in_drake
 
 
 def test_planar_split_equals_the_planar_redundancy_resolution(rng):
-    plant = NominalPlant(add_planar_auvms, []).plant
+    model = load_scenario("paper").model
+    plant = NominalPlant(lambda p: add_model(p, model), []).plant
     split = GeneralizedForceSplit(plant, 2)
     assert split.planar
     for _ in range(5):

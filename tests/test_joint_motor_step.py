@@ -11,38 +11,45 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from pydrake.systems.framework import DiagramBuilder
-
-from auvms_drake.diagram import ARM_JOINTS
-from auvms_drake.planar.plant import add_auvms_plant
-from auvms_drake.scenario import JointMotorConfig, Scenario
 from auvms_drake.physics.joint_motors import JointMotors, joint_selection
+from auvms_drake.scenario import load_scenario
+from auvms_drake.simulation.plant_model import motor_selection, scenario_plant
 
-PERIOD = Scenario().control_period  # 10 ms, the latch of the motor drivers
-T = JointMotorConfig().time_constant  # 20 ms
-LIMIT = JointMotorConfig().max_torque  # [20, 10] N m
+PAPER = load_scenario("paper")
+PERIOD = PAPER.controller.period  # 10 ms, the latch of the motor drivers
+T = PAPER.joints.motors.time_constant  # 20 ms
+LIMIT = PAPER.joints.motors.max_torque  # [20, 10] N m
 STEP_AT = 0.0234  # between the samples at 20 ms and 30 ms
 COMMAND = [5.0, -25.0]  # the second is beyond its 10 N m limit
 
 
+def _planar_plant():
+    """The paper's plant and its layout (the motor joints found in the model)."""
+    built = scenario_plant(PAPER)
+    return built.plant, built.layout
+
+
 def _planar_selection():
-    builder = DiagramBuilder()
-    plant, _ = add_auvms_plant(builder)
-    return joint_selection(plant, ARM_JOINTS)
+    plant, layout = _planar_plant()
+    return joint_selection(plant, layout.motor_joints)
+
+
+def test_the_papers_motor_numbers():
+    assert (PERIOD, T, list(LIMIT)) == (0.01, 0.02, [20.0, 10.0])
 
 
 def test_selection_puts_each_motor_on_its_joints_velocity():
     # q = [x, y, psi, th1, th2]: the arm's motors act on entries 3 and 4 only.
+    plant, layout = _planar_plant()
+    assert layout.motor_joints == ["th1", "th2"] and not layout.actuated  # no transmissions: a generalized force
     np.testing.assert_array_equal(_planar_selection(), [[0, 0], [0, 0], [0, 0], [1, 0], [0, 1]])
-    builder = DiagramBuilder()
-    plant, _ = add_auvms_plant(builder)
+    np.testing.assert_array_equal(motor_selection(plant, layout), _planar_selection())  # what the station uses
     with pytest.raises(ValueError, match="no joint named 'elbow'"):
         joint_selection(plant, ["th1", "elbow"])
 
 
 def _step_response(period, sample_times):
-    cfg = JointMotorConfig()
-    motors = JointMotors(cfg.max_torque, cfg.time_constant, period, selection=_planar_selection())
+    motors = JointMotors(LIMIT, T, period, selection=_planar_selection())
     simulator = Simulator(motors)
     simulator.get_mutable_integrator().set_target_accuracy(1e-10)
     context = simulator.get_mutable_context()

@@ -1,16 +1,20 @@
 """The URDF plant against the closed-form planar model of Appendix A."""
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
+import pytest
+from pydrake.multibody.plant import MultibodyPlant
 
 from auvms_drake.planar import kinematics
-from auvms_drake.planar.plant import add_auvms_plant, initial_configuration, rigid_body_params
-from auvms_drake.scenario import InitialCondition
+from auvms_drake.planar.parameters import rigid_body_params
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation.plant_model import add_model, scenario_plant
 
 
 def _plant():
-    builder = DiagramBuilder()
-    plant, _ = add_auvms_plant(builder)
+    """The paper scenario's model, parsed into a finalized continuous plant."""
+    plant = MultibodyPlant(0.0)
+    add_model(plant, load_scenario("paper").model)
+    plant.Finalize()
     return plant, plant.CreateDefaultContext()
 
 
@@ -74,8 +78,14 @@ def test_jacobian_and_jdot_by_finite_differences(rng):
     np.testing.assert_allclose(kinematics.jacobian_dot_times_v(q, v), jdot_v, atol=1e-7)
 
 
-def test_initial_configuration_puts_end_effector_on_start():
-    cfg = InitialCondition()
-    q0 = initial_configuration(cfg, kinematics.RigidBodyParams())
+@pytest.mark.parametrize("overrides", [[], ["initial.rpy_WB=[0.0, 0.0, 0.6]", "initial.joint_positions=[0.3, -0.7]"]])
+def test_initial_configuration_puts_end_effector_on_start(overrides):
+    """The paper scenario's start (and another heading and arm pose): the tool at
+    initial.p_WT, the heading and the joints as given, the vehicle's position solved
+    (simulation.plant_model.initial_state)."""
+    scenario = apply_overrides(load_scenario("paper"), overrides)
+    q0 = scenario_plant(scenario).q0
+    np.testing.assert_allclose(scenario.initial.p_WT, [2.5, 0.5, 0.0])
     np.testing.assert_allclose(kinematics.forward_kinematics(q0), [2.5, 0.5], atol=1e-12)
-    assert q0[2] == cfg.psi and q0[3] == cfg.th1 and q0[4] == cfg.th2
+    assert q0[2] == scenario.initial.rpy_WB[2]
+    assert list(q0[3:]) == list(scenario.initial.joint_positions)

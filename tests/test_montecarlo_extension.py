@@ -3,12 +3,22 @@ byte for byte and appends the new draws, which are the draws a fresh batch would
 
 import json
 
-from auvms_drake.studies.batch import RESULTS, read_results
+import pytest
+from conftest import within
+
 from auvms_drake.cli import main
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.studies.batch import RESULTS, read_results
 from auvms_drake.studies.montecarlo import montecarlo_specs
-from auvms_drake.scenario_io import apply_overrides, load_scenario
 
 BASE = ["montecarlo", "--duration", "0.5", "--workers", "1", "--quiet"]
+
+
+@pytest.fixture
+def budget():
+    """Each test's batches: 240 s of wall clock in all."""
+    with within(240):
+        yield
 
 
 def comparable(record):
@@ -23,7 +33,7 @@ def lines(out):
     return (out / RESULTS).read_bytes().splitlines(keepends=True)
 
 
-def test_a_batch_grows_by_runs_and_keeps_what_it_had(tmp_path, capsys):
+def test_a_batch_grows_by_runs_and_keeps_what_it_had(tmp_path, capsys, budget):
     out = tmp_path / "mc"
     assert main([*BASE, "--runs", "2", "--controllers", "l-pid", "--out", str(out)]) == 0
     first = lines(out)
@@ -58,7 +68,7 @@ def test_a_batch_grows_by_runs_and_keeps_what_it_had(tmp_path, capsys):
     assert summary["draws"] == 3 and summary["controllers"]["nl-pid"]["ok"] == 3
 
 
-def test_a_batch_is_never_shrunk(tmp_path, capsys):
+def test_a_batch_is_never_shrunk(tmp_path, capsys, budget):
     out = tmp_path / "mc"
     assert main([*BASE, "--runs", "2", "--controllers", "l-pid", "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}

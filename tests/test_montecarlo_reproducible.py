@@ -8,10 +8,11 @@ import sys
 import textwrap
 
 import numpy as np
+from conftest import within
 
+from auvms_drake.scenario import apply_overrides, load_scenario
 from auvms_drake.studies.batch import execute, load_series, run_one
 from auvms_drake.studies.montecarlo import draw, montecarlo_specs
-from auvms_drake.scenario_io import apply_overrides, load_scenario
 
 # Every random source on: sensor noise, a Gauss-Markov current, the estimator's random
 # start, each from the run's drawn seed. Short runs: the point is equality, not accuracy.
@@ -33,8 +34,9 @@ def _without_timing(record):
 def test_one_and_two_local_workers_give_identical_records_and_series(tmp_path):
     scenario = _scenario()
     specs = montecarlo_specs(scenario, CONTROLLERS, runs=3)
-    one = execute(specs, tmp_path / "one", "montecarlo", workers=1, progress=False)
-    two = execute(specs, tmp_path / "two", "montecarlo", workers=2, progress=False)
+    with within(240):
+        one = execute(specs, tmp_path / "one", "montecarlo", workers=1, progress=False)
+        two = execute(specs, tmp_path / "two", "montecarlo", workers=2, progress=False)
     assert [r["run_id"] for r in one] == [r["run_id"] for r in two] == [s.run_id for s in specs]
     assert all(r["status"] == "ok" for r in one + two), [r.get("error") for r in one + two]
     assert [_without_timing(r) for r in one] == [_without_timing(r) for r in two]  # exact floats
@@ -47,14 +49,16 @@ def test_one_and_two_local_workers_give_identical_records_and_series(tmp_path):
         assert r["seed"] == d["seed"] and r["labels"]["current_speed"] == d["current_speed"]
     assert len({r["metrics"]["norm"]["rms"] for r in one}) == len(one)
     # The same spec run here, in the test process, gives the worker's record.
-    assert _without_timing(run_one(specs[3])) == _without_timing(one[3])
+    with within(60):
+        here = run_one(specs[3])
+    assert _without_timing(here) == _without_timing(one[3])
 
 
 _CHILD = textwrap.dedent(
     """
     import json, sys
     from auvms_drake.studies.montecarlo import draw, montecarlo_specs
-    from auvms_drake.scenario_io import apply_overrides, load_scenario
+    from auvms_drake.scenario import apply_overrides, load_scenario
     s = apply_overrides(load_scenario("gauss_markov"), json.loads(sys.argv[1]))
     json.dump({"draws": [draw(s, i) for i in range(40)],
                "specs": [[x.run_id, x.scenario_yaml, x.labels] for x in montecarlo_specs(s, json.loads(sys.argv[2]), runs=5)]},

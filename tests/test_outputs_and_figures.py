@@ -1,24 +1,39 @@
 """What a run writes: the lumped-disturbance reconstruction against known answers, the
-joint-torque log, timeseries.csv against the npz, metrics.json's units, and the figures'
-geometry (path deviation) and resolution."""
+joint-torque log, timeseries.csv against the npz, metrics.json's units, and the figures
+(written, readable, at their resolution; the path deviation's geometry), for the paper's
+planar AUVMS and the 3-D BlueROV2 + arm alike."""
 
 import json
 import math
 import struct
+import time
 
+import matplotlib.image
 import numpy as np
 import pytest
 
 from auvms_drake.cli import main
-from auvms_drake.report.disturbance_reconstruction import model_for, reconstruct, task_velocity
-from auvms_drake.report.figures import DPI, moving_mean, path_deviation, rate_rms
-from auvms_drake.planar.kinematics import RigidBodyParams, jacobian
-from auvms_drake.report.outputs import COLUMNS
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.simulate import METRIC_UNITS, advance, build_simulation, timeseries
-from conftest import make_scenario
+from auvms_drake.planar.kinematics import jacobian
+from auvms_drake.planar.parameters import rigid_body_params
+from auvms_drake.report.disturbance_reconstruction import reconstruct, reconstruction_model
+from auvms_drake.report.figures import run_figures
+from auvms_drake.report.path_figure import path_deviation
+from auvms_drake.report.plotting import DPI, moving_mean, rate_rms
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import build_simulation, series_columns
+from auvms_drake.simulation import run as run_module
+from auvms_drake.simulation.metrics import METRIC_UNITS
+from conftest import DEFAULT_BUDGET_S, QUIET, advance_within, make_scenario, run, without_thruster_lag
 
 H = 0.01  # control and log period
+SCENARIOS = ("paper", "bluerov2_heavy_alpha")  # the planar AUVMS and the 3-D one
+
+
+def _budgeted_advance(sim, duration):
+    """simulation.build.advance (returns the wall time) within the tests' wall-clock budget."""
+    start = time.perf_counter()
+    advance_within(sim, duration, DEFAULT_BUDGET_S)
+    return time.perf_counter() - start
 
 
 # ---------------------------------------------------------------- reconstruction
@@ -36,19 +51,26 @@ def _disturbance_mean(t0, t1):
     ])
 
 
+def _paper_reconstruction_model(*overrides):
+    """The general nominal task model that reconstructs the paper's runs (with_true_disturbance's)."""
+    sim = build_simulation(apply_overrides(load_scenario("paper"), list(overrides)), controller="proposed")
+    return reconstruction_model(sim)
+
+
 def test_reconstruction_recovers_a_known_disturbance_of_the_nominal_model(rng):
     """Pure numerics: the nominal model driven by tau = J'(c_k + d(t)) + N' tau_0, with c_k
     held over each period, integrated by RK4 at 1 ms; the reconstruction must return the
     mean of d over each period, whatever the commands and the null-space force. Drag,
     added mass and model error on; joint friction off: its tanh changes within a sample
     where a joint sticks, which a 10 ms log cannot resolve (docs/control.md, section 5)."""
-    model = model_for(apply_overrides(load_scenario("paper"), ["joint_friction.enabled=false"]))
+    model = _paper_reconstruction_model("joints.friction.enabled=false")
+    nominal = model.nominal
+    assert nominal.factors["mass"] == 0.8 and nominal.hydro_bodies  # model error, drag and added mass on
     tau0 = np.array([0.0, 0.0, 0.5, 0.2, -0.1])
-    params = RigidBodyParams()
 
     def accel(q, v, c, t):
-        M, h = model.dynamics(q, v)
-        J = jacobian(q, params)
+        M, h = nominal.dynamics(q, v)
+        J = model.task.evaluate(nominal.context, v)[2]
         Minv_Jt = np.linalg.solve(M, J.T)
         Lam = np.linalg.inv(J @ Minv_Jt)
         N_t = np.eye(5) - J.T @ (Lam @ Minv_Jt.T)  # I - J' Jbar', Jbar = M^-1 J' Lambda
@@ -84,53 +106,87 @@ def test_reconstruction_recovers_a_known_disturbance_of_the_nominal_model(rng):
     assert np.max(np.abs(shifted[1:] - expected)) > 0.5
 
 
-def test_task_velocity_is_the_jacobian_times_v(rng):
+def test_task_velocity_of_the_reconstruction_is_the_jacobian_times_v(rng):
+    """mu' = J v as the reconstruction takes it (the general task's kinematics) equals the
+    paper's closed-form Jacobian (planar/kinematics.py) times v."""
+    model = _paper_reconstruction_model()
+    params = rigid_body_params(model.nominal.plant)
     q = rng.uniform(-1, 1, (6, 5))
     v = rng.uniform(-1, 1, (6, 5))
-    expected = np.array([jacobian(qi) @ vi for qi, vi in zip(q, v)])
-    np.testing.assert_allclose(task_velocity(q, v, RigidBodyParams()), expected, atol=1e-12)
+    for qi, vi in zip(q, v):
+        model.nominal.set_state(qi, vi)
+        np.testing.assert_allclose(model.task.evaluate(model.nominal.context, vi)[1], jacobian(qi, params) @ vi, atol=1e-12)
 
 
-@pytest.mark.parametrize("implementation", ["blocks", "fused"])
-def test_reconstruction_in_a_simulation_is_the_injected_end_effector_force(implementation):
+def _quiet_but_water(name, *keep):
+    """A shipped scenario with every effect off (conftest.QUIET) but its water bodies and `keep`."""
+    quiet = [o for o in QUIET if not o.startswith(("water.bodies", *keep))]
+    return without_thruster_lag(apply_overrides(load_scenario(name), quiet))
+
+
+@pytest.mark.parametrize("paths", [
+    ["controller.implementation=blocks"],
+    ["controller.implementation=fused"],
+    # the general water and the general task model (the paper's run takes the planar fast paths)
+    ["controller.implementation=fused", "controller.task_model=general", "water.implementation=fused"],
+], ids=["blocks", "fused", "general-paths"])
+def test_reconstruction_in_a_simulation_is_the_injected_end_effector_force(paths):
     """The simulated plant (drag, added mass, friction) with an exact controller model and
     no actuator lag: the only thing the nominal task model does not know is a constant
     force f on the end effector, so the true lumped disturbance is f."""
     f = np.array([3.0, -2.0])
-    scenario = make_scenario(
-        "drag.enabled=true", "added_mass.enabled=true", "joint_friction.enabled=true", "controller.uncertainty=1.0",
-        "disturbance.enabled=true", "disturbance.frame=end_effector", f"disturbance.constant=[{f[0]}, {f[1]}, 0, 0, 0]",
-        "duration=8", f"controller.implementation={implementation}",
-    )
-    sim = build_simulation(scenario, controller="proposed")
-    advance(sim, scenario.duration)
-    series = timeseries(sim)
-    got = reconstruct(series["t"], series["q"], series["v"], series["tau_ct"], sim.control.model)
+    scenario = _quiet_but_water("paper", "joints.friction")
+    scenario = apply_overrides(scenario, [
+        "controller.uncertainty=1.0", "duration=8", *paths,
+        # the end effector is link2's frame at x = 0.2 m (models/auvms_planar.urdf)
+        f"disturbances=[!Wrench {{body: link2, p_BoQ_B: [0.2, 0.0, 0.0], frame: world, wrench: [{f[0]}, {f[1]}, 0, 0, 0, 0]}}]",
+    ])
+    assert scenario.water.bodies and scenario.joints.friction.enabled
+    sim, series = run(scenario, controller="proposed")
+    got = reconstruct(series["t"], series["q"], series["v"], series["tau_ct"], reconstruction_model(sim))
     err = np.linalg.norm(got - f, axis=1)
     # What remains: the plant integrator's error and the body wrench held in the hull's
     # frame while it turns. One sample of misalignment would leave ~0.5 N.
     assert err.max() < 0.03 and np.sqrt(np.mean(err**2)) < 3e-3, (err.max(), np.sqrt(np.mean(err**2)))
 
 
+def test_reconstruction_of_a_3d_run_with_nothing_unknown_is_zero():
+    """The BlueROV2 + arm in still water, its water bodies (and trim float) on, an exact
+    controller model, no disturbance, ideal sensors and actuators: the nominal model explains
+    the whole motion, so the true lumped disturbance is zero (floating base: mu' = J v with
+    the quaternion's rates, the mid-interval quaternion renormalised)."""
+    scenario = apply_overrides(_quiet_but_water("bluerov2_heavy_alpha"), ["controller.uncertainty=1.0", "duration=4"])
+    assert scenario.water.bodies and not scenario.disturbances
+    sim, series = run(scenario, controller="proposed")
+    model = reconstruction_model(sim)
+    got = reconstruct(series["t"], series["q"], series["v"], series["tau_ct"], model)
+    assert np.abs(got).max() < 5e-3, np.abs(got).max()
+    # The commands act (~0.1 to 1 N): a reconstruction one sample off leaves ~0.1 N.
+    shifted = reconstruct(series["t"], series["q"], series["v"], np.vstack([series["tau_ct"][1:], series["tau_ct"][-1:]]), model)
+    assert np.abs(shifted).max() > 0.05
+
+
 # ---------------------------------------------------------------- joint torque log
 def test_joint_torque_log_is_the_limited_command_after_the_motor_lag():
     T = 0.05
-    scenario = make_scenario(f"joint_motors.time_constant={T}", "joint_motors.max_torque=[20, 10]",
+    scenario = make_scenario(f"joints.motors.time_constant={T}", "joints.motors.max_torque=[20, 10]",
                              "open_loop.joint_torques=[30, -4]", "duration=0.3")
-    sim = build_simulation(scenario)
-    advance(sim, scenario.duration)
-    series = timeseries(sim)
+    _, series = run(scenario)
     t = series["t"]
     expected = np.outer(1 - np.exp(-t / T), [20.0, -4.0])  # 30 N m is limited to 20
-    # The integrator's error control (accuracy 1e-4) leaves ~3e-4 of the step.
+    # The fixed-step RK3 at 10 ms (h / T = 0.2) leaves ~2e-4 of the step.
     np.testing.assert_allclose(series["joint_torque"], expected, rtol=5e-4, atol=1e-9)
 
 
 # ---------------------------------------------------------------- run outputs
-@pytest.fixture(scope="module")
-def controlled_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("outputs") / "run"
-    assert main(["run", "--controller", "nl-pid", "--out", str(out), "--duration", "2", "--no-recording"]) == 0
+@pytest.fixture(scope="module", params=SCENARIOS)
+def controlled_run(request, tmp_path_factory):
+    """`auvms run --controller nl-pid` for 2 s of the scenario (the simulation within the budget)."""
+    out = tmp_path_factory.mktemp("outputs") / request.param
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(run_module, "advance", _budgeted_advance)
+        assert main(["run", "--scenario", request.param, "--controller", "nl-pid", "--out", str(out), "--duration", "2",
+                     "--no-recording"]) == 0
     return out
 
 
@@ -144,15 +200,21 @@ def test_csv_holds_every_npz_channel_with_units_to_9_digits(controlled_run):
     header, table = _csv(controlled_run / "timeseries.csv")
     with np.load(controlled_run / "timeseries.npz") as z:
         npz = {k: z[k] for k in z.files}
-    assert {"joint_torque", "tau_dis", "tau_ct", "tau_dis_hat", "feedback"} <= set(npz)
+    assert {"joint_torque", "tau_dis", "tau_ct", "tau_dis_hat", "feedback", "thrust", "q", "v"} <= set(npz)
     assert len(header) == len(set(header)) == table.shape[1]
+    n = len(npz["t"])
+    columns = series_columns(npz)
+    # Every time series of the npz has its columns; what has none is a name, unit or limit array.
+    for name, values in npz.items():
+        if name not in columns:
+            assert values.dtype.kind == "U" or values.shape[:1] != (n,), name
     column = 0
     units = ("_s", "_m", "_rad", "_m_per_s", "_rad_per_s", "_m_per_s2", "_N", "_Nm", "_unitless")
-    for name, values in npz.items():  # the npz's own order; the CSV may order differently
-        values = values.reshape(len(values), -1)
-        names = [n for n in COLUMNS[name]]
+    for name, names in columns.items():  # the npz's own arrays; the CSV may order differently
+        values = npz[name].reshape(n, -1)
+        assert len(names) == values.shape[1], name
         if name == "feedback":
-            names = [n + "_m_per_s2" for n in names]  # the NL-PID's chi is an acceleration
+            assert all(c.endswith("_m_per_s2") for c in names), names  # the NL-PID's chi is an acceleration
         for k, col in enumerate(names):
             assert col.endswith(units), col
             got = table[:, header.index(col)]
@@ -182,13 +244,35 @@ def _png_dpi(path):
     return x_per_m * 0.0254, y_per_m * 0.0254
 
 
-def test_run_figures_are_written_at_150_dpi_or_more(controlled_run):
-    names = ["fig08_control_input", "fig08b_actuators", "fig09_error_norm", "fig10_vehicle_motion", "fig11_joint_angles",
-             "fig12_task_space", "fig13_xy_path", "fig14_disturbance_estimate"]
+OPEN_LOOP_FIGURES = ["fig_vehicle_pose", "fig_body_velocity", "fig_actuators", "fig_path", "fig_joints"]
+CLOSED_LOOP_FIGURES = OPEN_LOOP_FIGURES + ["fig_control_input", "fig_error_norm", "fig_axis_error", "fig_task_space",
+                                           "fig_estimator"]
+
+
+def _assert_readable_figures(directory, names):
+    """Exactly these fig_*.png, each a picture at >= 150 dpi with something drawn in it."""
+    assert sorted(p.stem for p in directory.glob("fig_*.png")) == sorted(names)
     assert DPI >= 150
     for name in names:
-        dpi = _png_dpi(controlled_run / f"{name}.png")
+        path = directory / f"{name}.png"
+        dpi = _png_dpi(path)
         assert min(dpi) >= 149.9, (name, dpi)
+        image = matplotlib.image.imread(path)
+        assert image.shape[0] > 300 and image.shape[1] > 300, (name, image.shape)
+        assert np.ptp(image[..., :3]) > 0.5, name  # not a blank page
+
+
+def test_run_figures_are_written_readable_at_150_dpi_or_more(controlled_run):
+    _assert_readable_figures(controlled_run, CLOSED_LOOP_FIGURES)
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_open_loop_run_figures_are_written_and_readable(name, tmp_path):
+    scenario = apply_overrides(load_scenario(name), ["duration=0.5"])
+    _, series = run(scenario)
+    written = run_figures(series, tmp_path, "none", f"{name}, open loop", scenario)
+    assert sorted(p.name for p in written) == sorted(f"{n}.png" for n in OPEN_LOOP_FIGURES)
+    _assert_readable_figures(tmp_path, OPEN_LOOP_FIGURES)
 
 
 # ---------------------------------------------------------------- figure numerics
@@ -209,6 +293,19 @@ def test_path_deviation_of_offset_line_and_circle():
     sag = 1 - math.cos(0.5 * (phi[1] - phi[0]))
     assert np.all(np.abs(dev + 0.005) <= sag + 1e-12)
     np.testing.assert_allclose(along, phi, atol=1e-5)
+
+
+def test_path_deviation_in_3d_is_the_distance_to_the_path():
+    """A 3-D task's path (the BlueROV2's): unsigned, on either side."""
+    s = np.linspace(0, 2, 401)
+    direction = np.array([1.0, 0.3, -0.2])
+    line = np.outer(s, direction)
+    normal = np.cross(direction, [0.0, 0.0, 1.0])
+    normal /= np.linalg.norm(normal)
+    for offset in (0.002, -0.003):
+        dev, along = path_deviation(line, line + offset * normal)
+        np.testing.assert_allclose(dev, abs(offset), atol=1e-12)
+        np.testing.assert_allclose(along, s * np.linalg.norm(direction), atol=1e-9)
 
 
 def test_moving_mean_and_rate_rms_against_hand_values():

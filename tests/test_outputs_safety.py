@@ -9,6 +9,7 @@ import json
 import os
 
 import pytest
+from conftest import within
 
 from auvms_drake.cli import main
 from auvms_drake.report.outputs import MARKER, OutputError, atomic_directory, read_marker
@@ -16,6 +17,15 @@ from auvms_drake.report.outputs import MARKER, OutputError, atomic_directory, re
 RUN = ["run", "--controller", "none", "--duration", "0.2", "--no-recording"]
 # Not text, not the tool's: what a user might keep in a folder.
 USER_BYTES = bytes(range(256)) * 3
+# Wall clock each test's runs (in this process and in a batch's workers) may take in all.
+BUDGET_S = 180
+
+
+@pytest.fixture(autouse=True)
+def budget():
+    """Every test here runs the CLI: its simulations within BUDGET_S."""
+    with within(BUDGET_S):
+        yield
 
 
 def snapshot(folder):
@@ -117,7 +127,7 @@ def test_a_failed_run_leaves_an_earlier_output_as_it_was(tmp_path, capsys):
     assert main([*RUN, "--out", str(out)]) == 0
     before = snapshot(out)
     diverging = ["run", "--controller", "none", "--no-recording", "--duration", "5", "--out", str(out),
-                 "--set", "joint_motors.max_torque=[1e9, 1e9]", "--set", "open_loop.joint_torques=[1e8, 0]"]
+                 "--set", "joints.motors.max_torque=[1e9, 1e9]", "--set", "open_loop.joint_torques=[1e8, 0]"]
     assert main(diverging) == 1
     assert snapshot(out) == before and siblings(tmp_path) == ["run"]
 

@@ -5,6 +5,7 @@ import math
 import re
 
 import pytest
+from conftest import within
 
 from auvms_drake.studies.ranking import comparison_lines, rank, ranking_text, rankings, same_order
 
@@ -71,12 +72,13 @@ def test_table2_states_the_ranking_its_numbers_give(tmp_path):
     """A short table2 run: every ranking line in table2.md agrees with table2.json's numbers
     ('<' means more than 1 % worse than the place before, '=' within 1 %), and the
     console summary points to the analysis."""
-    from auvms_drake.runner import table2
-    from auvms_drake.scenario_io import apply_overrides, load_scenario
+    from auvms_drake.scenario import apply_overrides, load_scenario
+    from auvms_drake.studies.table2 import table2
 
     scenario = apply_overrides(load_scenario("paper"), ["duration=1.0", "controller.implementation=fused"])
     out = tmp_path / "t2"
-    table2(scenario, out)
+    with within(120):
+        table2(scenario, out)
     data = json.loads((out / "table2.json").read_text())
     text = (out / "table2.md").read_text()
     assert "docs/results.md" in text

@@ -1,7 +1,7 @@
 """The sweep presets: the paper's Fig. 15 sweep as it was, and gamma_wide beside it."""
 
 from auvms_drake.cli import _parser
-from auvms_drake.scenario_io import load_scenario
+from auvms_drake.scenario import load_scenario
 from auvms_drake.studies.sweep import PRESETS, preset_controllers, sweep_specs
 
 
@@ -23,7 +23,7 @@ def test_gamma_wide_spans_two_decades_with_all_three_controllers():
     assert max(ratios) <= 2.0  # log-ish: no gap wider than a factor 2
     assert sorted({s.controller for s in specs}) == ["l-pid", "nl-pid", "proposed"]
     assert len(specs) == 3 * len(gammas)
-    assert "Gamma: [120.0, 120.0]" in next(s.scenario_yaml for s in specs if s.labels["controller.Gamma"] == 120)
+    assert "Gamma: [120.0]" in next(s.scenario_yaml for s in specs if s.labels["controller.Gamma"] == 120)
 
 
 def test_cli_accepts_the_preset():

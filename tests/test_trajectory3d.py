@@ -1,5 +1,6 @@
-"""The 3-D (any-dimension) path of control/trajectory3d.py: continuity at the joints,
-derivatives, geometry of arcs and helices, the BlueROV2 study's default, and bad input."""
+"""The 3-D (any-dimension) paths of control/trajectory.py: continuity at the joints,
+derivatives, geometry of arcs and helices, the BlueROV2 study's path (its scenario file), and
+bad input. (The planar paths, the paper's among them, and the spline: test_trajectory.py.)"""
 
 import math
 
@@ -7,8 +8,8 @@ import numpy as np
 import pytest
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from auvms_drake.control.trajectory import SmoothStep, Trajectory, TrajectoryConfig
-from auvms_drake.control.trajectory3d import PathSegment, Trajectory3D, Trajectory3DConfig
+from auvms_drake.control.trajectory import Knot, PathSegment, Trajectory, TrajectoryConfig
+from auvms_drake.scenario import load_scenario
 
 P0 = [0.3, -0.2, -1.1]
 TILTED = [1.0, -2.0, 0.5]  # an arc plane that is neither horizontal nor vertical
@@ -16,7 +17,7 @@ TILTED = [1.0, -2.0, 0.5]  # an arc plane that is neither horizontal nor vertica
 
 def tour():
     """Every kind of segment, arcs in three different planes, a helix."""
-    return Trajectory3DConfig(segments=[
+    return TrajectoryConfig(segments=[
         PathSegment("hold", 1.5),
         PathSegment("step", 6.0, to=[0.4, 0.1, -0.2]),
         PathSegment("arc", 8.0, center=[0.4, 0.4, -0.2], normal=[0, 0, 1], angle_deg=120.0),
@@ -31,7 +32,7 @@ def numerical_derivative(f, t, dt=1e-5):
 
 
 def test_position_velocity_and_acceleration_are_continuous_at_the_joints():
-    path = Trajectory3D(tour(), P0)
+    path = Trajectory(tour(), P0)
     eps = 1e-7
     assert len(path.joints) == 5
     for t in path.joints + [path.end_time]:
@@ -42,25 +43,12 @@ def test_position_velocity_and_acceleration_are_continuous_at_the_joints():
         np.testing.assert_allclose(after[3:], 0.0, atol=1e-5)
 
 
-def test_cubic_law_is_the_planar_smooth_step_and_its_acceleration_jumps():
-    # A 2-D path of cubic steps is the planar Trajectory's SmoothStep path.
-    cfg2 = Trajectory3DConfig(start_W=[2.5, 0.5], segments=[PathSegment("step", 30.0, to=[0.0, 2.0], time_law="cubic"),
-                                                          PathSegment("step", 20.0, to=[-4.0, 2.5], time_law="cubic")])
-    planar = Trajectory(TrajectoryConfig(start_W=[2.5, 0.5], segments=[SmoothStep([2.5, 2.5], 30.0), SmoothStep([-1.5, 3.0], 20.0)]))
-    path = Trajectory3D(cfg2)
-    for t in np.linspace(0, 55, 111):
-        np.testing.assert_allclose(path.floats(t), planar.floats(t), atol=1e-12)
-    # ... whose acceleration jumps by 6 d / T^2 at the start (documented: use quintic for C2).
-    jump = np.array(path.floats(1e-9)[4:6]) - np.array(path.floats(-1e-9)[4:6])
-    np.testing.assert_allclose(jump, 6 * np.array([0.0, 2.0]) / 30.0**2, rtol=1e-6)
-
-
 @pytest.mark.parametrize("law", ["quintic", "cubic", "linear"])
 def test_velocity_and_acceleration_are_the_derivatives_of_position(law):
     cfg = tour()
     for seg in cfg.segments:
         seg.time_law = law
-    path = Trajectory3D(cfg, P0)
+    path = Trajectory(cfg, P0)
     m = path.dimension
     rng = np.random.default_rng(1)
     joints = np.array([0.0] + path.joints + [path.end_time])
@@ -85,7 +73,7 @@ def _arc_window(path, index):
     (4, [0.2, 0.0, 0.0], [0, 1, 0], 200.0, 0.25),
 ])
 def test_arcs_stay_on_their_circle_and_turn_by_their_angle(index, center, normal, angle, rise):
-    path = Trajectory3D(tour(), P0)
+    path = Trajectory(tour(), P0)
     n = np.asarray(normal, float) / np.linalg.norm(normal)
     c = np.asarray(P0) + center  # offsets from the start point
     t0, t1 = _arc_window(path, index)
@@ -107,7 +95,7 @@ def test_arcs_stay_on_their_circle_and_turn_by_their_angle(index, center, normal
 
 
 def test_holds_stay_and_the_path_holds_its_end_point():
-    path = Trajectory3D(tour(), P0)
+    path = Trajectory(tour(), P0)
     for t in (0.0, 0.7, 1.49):
         assert path.floats(t) == list(P0) + [0.0] * 6
     end = path.floats(path.end_time + 5.0)
@@ -116,11 +104,16 @@ def test_holds_stay_and_the_path_holds_its_end_point():
     assert path.floats(-1.0) == list(P0) + [0.0] * 6
 
 
-def test_any_dimension_for_steps_and_holds():
-    cfg = Trajectory3DConfig(segments=[PathSegment("step", 4.0, to=[1.0, 0.0, -1.0, 2.0, 0.5, 0.1]),
-                                       PathSegment("hold", 1.0)])
-    path = Trajectory3D(cfg, np.zeros(6))
+def test_any_dimension_for_steps_holds_and_splines():
+    knots = [Knot(1.0, [0.5, 0.5, 0.5, 0.5, 0.5, 0.5]), Knot(2.0, [0.0, 1.0, -1.0, 0.0, 2.0, 0.0])]
+    cfg = TrajectoryConfig(segments=[PathSegment("step", 4.0, to=[1.0, 0.0, -1.0, 2.0, 0.5, 0.1]),
+                                     PathSegment("hold", 1.0), PathSegment("spline", 2.0, knots=knots)])
+    path = Trajectory(cfg, np.zeros(6))
     assert path.dimension == 6
+    # The spline (after 5 s) passes its knots (offsets from the start, 0) at rest at its end.
+    np.testing.assert_allclose(path(6.0)[0], knots[0].point, atol=1e-12)
+    np.testing.assert_allclose(path(7.0)[0], knots[1].point, atol=1e-12)
+    np.testing.assert_allclose(path(7.0 - 1e-12)[1], 0.0, atol=1e-9)
     p, v, a = path(2.0)
     tau = 0.5
     s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
@@ -132,10 +125,16 @@ def test_any_dimension_for_steps_and_holds():
     np.testing.assert_allclose(a, dds * to, atol=1e-15)
 
 
-def test_default_bluerov2_path():
+def bluerov2_path_config():
+    return load_scenario("bluerov2_heavy_alpha").controller.trajectory
+
+
+def test_bluerov2_scenario_path():
     # Given relative to the initial tool point: the same shape from any start.
-    a = Trajectory3D(Trajectory3DConfig(), [0.0, 0.0, 0.0])
-    b = Trajectory3D(Trajectory3DConfig(), P0)
+    cfg = bluerov2_path_config()
+    assert cfg.offsets and not cfg.start_W
+    a = Trajectory(cfg, [0.0, 0.0, 0.0])
+    b = Trajectory(cfg, P0)
     assert a.dimension == 3 and 55.0 <= a.end_time <= 65.0
     times = np.arange(0.0, a.end_time + 1.0, 0.01)
     pa, va, aa = a.sample(times)
@@ -149,23 +148,24 @@ def test_default_bluerov2_path():
     assert np.linalg.norm(va, axis=1).max() <= 0.2
     assert np.linalg.norm(aa, axis=1).max() <= 0.05
     # It has steps and arcs (a helix among them), and continuous acceleration.
-    kinds = [s.kind for s in Trajectory3DConfig().segments]
-    assert "step" in kinds and "arc" in kinds and any(s.rise != 0 for s in Trajectory3DConfig().segments)
+    kinds = [s.kind for s in cfg.segments]
+    assert "step" in kinds and "arc" in kinds and any(s.rise != 0 for s in cfg.segments)
     assert np.abs(np.diff(aa, axis=0)).max() < 1e-3
 
 
 def test_config_round_trips_through_drake_yaml():
     cfg = tour()
     cfg.start_W = [1.0, 2.0, 3.0]
+    cfg.segments.append(PathSegment("spline", 3.0, knots=[Knot(1.0, [0.1, 0.2, 0.3]), Knot(3.0, [0.0, 0.0, 0.0])]))
     text = yaml_dump_typed(cfg)
-    back = yaml_load_typed(schema=Trajectory3DConfig, data=text)
+    back = yaml_load_typed(schema=TrajectoryConfig, data=text)
     assert back == cfg
-    loaded = yaml_load_typed(schema=Trajectory3DConfig, data="""
+    loaded = yaml_load_typed(schema=TrajectoryConfig, data="""
 segments:
   - {kind: step, to: [0.5, 0, 0], duration: 5}
   - {kind: arc, center: [0.5, 0.3, 0], normal: [0, 0, 1], angle_deg: 90, rise: -0.1, duration: 5}
 """)
-    path = Trajectory3D(loaded, [0.0, 0.0, 0.0])
+    path = Trajectory(loaded, [0.0, 0.0, 0.0])
     np.testing.assert_allclose(path.floats(10.0)[:3], [0.8, 0.3, -0.1], atol=1e-12)
 
 
@@ -180,6 +180,6 @@ segments:
 ])
 def test_bad_segments_name_their_key(segment, start, message):
     with pytest.raises(ValueError, match=message):
-        Trajectory3D(Trajectory3DConfig(segments=[segment]), start, key="controller.trajectory")
+        Trajectory(TrajectoryConfig(segments=[segment]), start, key="controller.trajectory")
     with pytest.raises(ValueError, match=r"start_W is empty"):
-        Trajectory3D(Trajectory3DConfig())
+        Trajectory(TrajectoryConfig())

@@ -2,10 +2,13 @@
 
 Every expected value is analytic or written out from docs/vehicles/bluerov2_heavy_reach_alpha.md
 ("the doc"), never a number the code printed. Mutations each test was checked against are in
-docs/vehicles.md ("Tests").
+docs/vehicles.md ("Tests"). The model as it runs is the shipped scenario
+auvms_drake/scenarios/bluerov2_heavy_alpha.yaml; auvms_drake/vehicles/bluerov2_heavy.py is the
+cited record of its numbers, and the two are held equal here.
 """
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -14,18 +17,24 @@ from pydrake.common.eigen_geometry import AngleAxis, Quaternion
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from auvms_drake.physics import attitude_noise
-from auvms_drake.vehicles import bluerov2_heavy as rov
-from auvms_drake.physics.current import GaussMarkovCurrent3D, OceanCurrent3D
+from auvms_drake.physics.current import GaussMarkovCurrent, OceanCurrent
 from auvms_drake.physics.disturbance import BodyWrench, WorldWrench, constant_world_wrench
-from auvms_drake.vehicle.model import add_bluerov2_heavy_alpha, default_positions, level_trim
-from auvms_drake.physics.sensors import StateSensorConfig, StateSensors
 from auvms_drake.physics.joint_motors import JointMotors, joint_selection
+from auvms_drake.physics.sensors import StateSensorConfig, StateSensors
 from auvms_drake.physics.thruster_layout import allocate, allocation_matrix, allocation_pseudo_inverse, wrench_axis_indices
 from auvms_drake.physics.thrusters import Thrusters
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.scenario.tree import Coefficients, Cylinder
+from auvms_drake.simulation.plant_model import add_model
+from auvms_drake.simulation.water_bodies import hydro_bodies, hydro_body
+from auvms_drake.simulation.station import thruster_units
+from auvms_drake.vehicles import bluerov2_heavy as rov
+from auvms_drake.water.trim import level_trim
+from conftest import run
 
 H = 1.0 / math.sqrt(2.0)
 FWD, REV = 51.44, 39.91  # doc section 6, T200 at 16 V
@@ -41,12 +50,50 @@ PUBLISHED_B_FLU = np.array([
 ])
 
 
+SCENARIO = "bluerov2_heavy_alpha"
+
+
+def _add_model(plant):
+    """The shipped scenario's model (the BlueROV2 Heavy + arm URDF) into `plant`."""
+    return add_model(plant, load_scenario(SCENARIO).model)
+
+
 @pytest.fixture(scope="module")
 def plant():
     p = MultibodyPlant(0.0)
-    add_bluerov2_heavy_alpha(p)
+    _add_model(p)
     p.Finalize()
     return p
+
+
+def _scenario_bodies(plant):
+    """The shipped scenario's water bodies (what runs), without the trim float."""
+    return hydro_bodies(plant, load_scenario(SCENARIO).water)
+
+
+def default_positions(plant, arm_positions=rov.DEFAULT_ARM_POSITIONS, p_WBo=(0.0, 0.0, 0.0)):
+    """q with the vehicle level at p_WBo and the arm joints (E, D, C, B) at `arm_positions`."""
+    context = plant.CreateDefaultContext()
+    plant.SetFreeBodyPose(context, plant.GetBodyByName(rov.VEHICLE_BODY), RigidTransform(np.asarray(p_WBo, dtype=float)))
+    for name, angle in zip(rov.ARM_JOINTS, arm_positions):
+        plant.GetJointByName(name).set_angle(context, float(angle))
+    return plant.GetPositions(context)
+
+
+def _budgeted_simulator(system, budget_s=60.0):
+    """A Simulator of a block-level diagram whose AdvanceTo calls fail (RuntimeError naming the
+    budget) once they have taken budget_s of wall clock in all, instead of hanging (the
+    whole-run simulations use conftest.run)."""
+    simulator = Simulator(system)
+    deadline = time.perf_counter() + budget_s
+
+    def monitor(context):
+        if time.perf_counter() > deadline:
+            return EventStatus.Failed(None, f"wall-clock budget of {budget_s:g} s exceeded at t = {context.get_time():g} s")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(monitor)
+    return simulator
 
 
 def _rotated_vehicle_context(plant):
@@ -151,7 +198,7 @@ def test_scaling_keeps_the_wrench_direction_and_respects_every_asymmetric_limit(
 def _thruster_diagram(plant_units, command):
     builder = DiagramBuilder()
     p = builder.AddSystem(MultibodyPlant(0.0))
-    add_bluerov2_heavy_alpha(p)
+    _add_model(p)
     p.Finalize()
     thrusters = builder.AddSystem(Thrusters(p, plant_units, command="thrust"))
     src = builder.AddSystem(ConstantVectorSource(np.asarray(command, dtype=float)))
@@ -163,7 +210,7 @@ def _thruster_diagram(plant_units, command):
 def test_thruster_step_response_is_the_first_order_lag_within_asymmetric_limits():
     T = 0.1
     diagram, p, thrusters = _thruster_diagram(rov.thrusters(time_constant=T), [100, -100, 30, -30, 51.0, -39.0, 0, 60])
-    sim = Simulator(diagram)
+    sim = _budgeted_simulator(diagram)
     sim.get_mutable_integrator().set_target_accuracy(1e-10)
     ctx = sim.get_mutable_context()
     target = np.array([FWD, -REV, 30, -30, 51.0, -39.0, 0, FWD])  # saturated where beyond limits
@@ -241,10 +288,10 @@ def test_body_wrench_turns_with_the_body_and_world_wrench_does_not(plant):
 # ---------------------------------------------------------------- 3-D Gauss-Markov current
 def _current_series(cfg, seed, n):
     builder = DiagramBuilder()
-    current = builder.AddSystem(OceanCurrent3D(cfg))
+    current = builder.AddSystem(OceanCurrent(cfg))
     log = LogVectorOutput(current.get_output_port(), builder, cfg.sample_period)
     diagram = builder.Build()
-    sim = Simulator(diagram)
+    sim = _budgeted_simulator(diagram)
     diagram.SetRandomContext(sim.get_mutable_context(), RandomGenerator(seed))
     sim.AdvanceTo(n * cfg.sample_period)
     return log.FindLog(sim.get_context()).data().T
@@ -256,7 +303,7 @@ def test_gauss_markov_current_has_the_stationary_variance_and_correlation_time()
     T, h = 1.0, 0.5
     sigma = np.array([0.03, 0.05, 0.01])
     mean = np.array([0.2, -0.1, 0.02])
-    cfg = GaussMarkovCurrent3D(mean_W=list(mean), time_constant=T, stddev=list(sigma), sample_period=h)
+    cfg = GaussMarkovCurrent(mean_W=list(mean), time_constant=T, stddev=list(sigma), sample_period=h)
     V = _current_series(cfg, seed=11, n=40000)
     np.testing.assert_allclose(V[0], mean, atol=0)  # starts at the mean
     x = V[100:] - mean
@@ -295,7 +342,7 @@ def test_sensor_lag_follows_the_first_order_step_response_per_channel(plant):
     x1[nq:] = np.linspace(-0.5, 0.5, nv)
     cfg = StateSensorConfig(noise_enabled=False, time_constant_q=Tq, time_constant_v=Tv)
     diagram, sensors = _sensor_diagram(plant, cfg, x1)
-    sim = Simulator(diagram)
+    sim = _budgeted_simulator(diagram)
     sim.get_mutable_integrator().set_target_accuracy(1e-10)
     sensors.set_initial_state(sim.get_mutable_context(), x0)
     sctx = sensors.GetMyContextFromRoot(sim.get_context())
@@ -332,7 +379,7 @@ def test_sensor_noise_statistics_and_seeding(plant):
 
     def run(seed, n):
         diagram, sensors = _sensor_diagram(plant, cfg, x)
-        sim = Simulator(diagram)
+        sim = _budgeted_simulator(diagram)
         diagram.SetRandomContext(sim.get_mutable_context(), RandomGenerator(seed))
         sctx = sensors.GetMyContextFromRoot(sim.get_context())
         qs, vs = [], []
@@ -387,8 +434,9 @@ def test_model_loads_with_the_documented_sizes_masses_kinematics_and_trim(plant)
     np.testing.assert_allclose(plant.GetBodyByName("alpha_elbow").EvalPoseInWorld(ctx).translation(), [0.355, 0, -0.207], atol=1e-3)
     np.testing.assert_allclose(plant.GetFrameByName(rov.TCP_FRAME).CalcPoseInWorld(ctx).translation(), [0.529, 0, -0.211], atol=1e-3)
 
-    # hydrodynamic description: the doc's volumes (2, 8.3)
-    bodies = rov.hydro_bodies()
+    # hydrodynamic description (the shipped scenario's water bodies): the doc's volumes (2, 8.3)
+    bodies = _scenario_bodies(plant)
+    assert [b.body for b in bodies] == [rov.VEHICLE_BODY, *rov.ARM_BODIES]
     V = {b.body: b.volume for b in bodies}
     assert V["bluerov2"] == 0.0134
     for name, expected in (("alpha_base", 1.885e-4), ("alpha_upper_arm", 1.822e-4), ("alpha_forearm", 1.759e-4)):
@@ -401,7 +449,7 @@ def test_model_loads_with_the_documented_sizes_masses_kinematics_and_trim(plant)
     # x = 0.28 m gives 2.016 N m nose down, cancelled by the float at x = 2.016 / 8.43 = 0.239 m
     # (the doc's 0.27 m divides by 7.45 N and forgets the vehicle's own -0.98 N).
     g, rho = 9.81, 1000.0
-    vol, p_t = level_trim(plant, default_positions(plant), bodies, rho, g)
+    vol, p_t = level_trim(plant, default_positions(plant), bodies, rho, vehicle_body=rov.VEHICLE_BODY, g=g)
     net = (13.5 + 1.389) * g - rho * g * (0.0134 + sum(V[n] for n in rov.ARM_BODIES))
     assert vol == pytest.approx(net / (rho * g), rel=1e-12) and vol == pytest.approx(8.6e-4, rel=0.01)
     # Independent of level_trim's per-body sum: the plant's composite CoM (the vehicle's CoM
@@ -416,11 +464,12 @@ def test_model_loads_with_the_documented_sizes_masses_kinematics_and_trim(plant)
 
 
 def test_hanging_arm_configuration_is_a_stable_zero_torque_rest(plant):
-    """At HANGING_ARM_POSITIONS (vehicle level) the in-water weight of the links beyond D,
-    and beyond C, acts through that joint's (horizontal) axis: sum (x_i - x_J) F_i = 0.
-    Turning D or C a little makes a restoring moment (the links hang below the axis)."""
+    """At the shipped scenario's start, HANGING_ARM_POSITIONS (vehicle level), the in-water
+    weight of the links beyond D, and beyond C, acts through that joint's (horizontal) axis:
+    sum (x_i - x_J) F_i = 0. Turning D or C a little makes a restoring moment (the links hang
+    below the axis)."""
     g, rho = 9.81, 1000.0
-    bodies = {b.body: b for b in rov.hydro_bodies()}
+    bodies = {b.body: b for b in _scenario_bodies(plant)}
     ctx = plant.CreateDefaultContext()
 
     def moments(arm):
@@ -441,7 +490,7 @@ def test_hanging_arm_configuration_is_a_stable_zero_torque_rest(plant):
             out.append(m)
         return np.array(out)
 
-    hang = np.array(rov.HANGING_ARM_POSITIONS)
+    hang = np.array(load_scenario(SCENARIO).initial.joint_positions)  # = rov.HANGING_ARM_POSITIONS (below)
     np.testing.assert_allclose(moments(hang), 0.0, atol=1e-7)
     for k in (1, 2):  # D, C: a small turn gives a moment against it
         d = np.zeros(4)
@@ -453,17 +502,148 @@ def test_open_loop_bluerov2_at_rest_stays_at_rest_with_trim_and_hold_torques():
     """Water on, still water, no thrust, no disturbance: trimmed and held, nothing moves,
     from the hanging rest and from the doc's stretched pose (constant hold torques).
     Fails if the float, the hold torques, or the wiring of buoyancy/gravity were wrong."""
-    from auvms_drake.physics.current import ConstantCurrent3D
-    from auvms_drake.vehicle.open_loop import OpenLoopOptions, build_bluerov2_open_loop
-
-    opts = OpenLoopOptions(wrench_B=[0.0] * 6, current=ConstantCurrent3D([0.0, 0.0, 0.0]), disturbance_frame="none",
-                           sensors=StateSensorConfig(noise_enabled=False, dynamics_enabled=False))
+    quiet = load_scenario(SCENARIO)
+    quiet = apply_overrides(quiet, ["open_loop.wrench_B=0", "current=!ConstantCurrent {velocity_W: [0, 0, 0]}", "disturbances=[]",
+                                    "sensors.noise_enabled=false", "sensors.dynamics_enabled=false", "log_period=0.1"])
+    assert quiet.open_loop.joint_torques == []  # the hold torques of the initial configuration
     for arm in (rov.HANGING_ARM_POSITIONS, rov.DEFAULT_ARM_POSITIONS):
-        opts.arm_positions = list(arm)
-        sim = build_bluerov2_open_loop(opts)
-        sim.simulator.AdvanceTo(1.0)
-        v = sim.plant.GetVelocities(sim.plant_context())
+        scenario = apply_overrides(quiet, [f"initial.joint_positions={list(arm)}"])
+        sim, series = run(scenario, 1.0, budget_s=60.0)
+        np.testing.assert_allclose(series["q"][0, 7:], arm, atol=0)
+        v = sim.plant.GetVelocities(sim.plant.GetMyContextFromRoot(sim.simulator.get_context()))
         np.testing.assert_allclose(v, 0.0, atol=1e-9)
+
+
+# ---------------------------------------------------------------- the shipped scenario = the cited module
+def _assert_same_hydro_body(got, expected):
+    got, expected = got.validated(), expected.validated()
+    assert got.body == expected.body and got.volume == expected.volume, got.body
+    for field in ("p_BoBc_B", "p_BoBr_B", "added_mass", "linear_damping", "quadratic_damping"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(expected, field), err_msg=f"{got.body}.{field}")
+    assert len(got.drag_elements) == len(expected.drag_elements), got.body
+    for a, b in zip(got.drag_elements, expected.drag_elements):
+        for field in ("points_B", "coefficients", "projector"):
+            np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=f"{got.body} drag {field}")
+
+
+def test_the_shipped_scenario_holds_the_numbers_of_the_cited_module():
+    """bluerov2_heavy_alpha.yaml is what runs; auvms_drake/vehicles/bluerov2_heavy.py is the
+    record that cites each number. Every number the module holds is in the file, exactly:
+    the model and its frames, the water density, the vehicle's volume, centre of buoyancy
+    and coefficients, each link's cylinder, the eight thrusters, the effort limit and the
+    hanging arm's start (and the hydrodynamic bodies built from both are identical)."""
+    scenario = load_scenario(SCENARIO)
+    model = scenario.model
+    assert (model.file, model.vehicle_body, model.tool_frame) == (rov.MODEL_URL, rov.VEHICLE_BODY, rov.TCP_FRAME)
+    water = scenario.water
+    assert water.enabled and water.trim_float and water.density == rov.WATER_DENSITY
+
+    # The vehicle's coefficients ([2]-[4]): one !Coefficients entry, the diagonals as listed.
+    vehicle = [b for b in water.bodies if b.body == rov.VEHICLE_BODY]
+    assert len(vehicle) == 1 and isinstance(vehicle[0], Coefficients)
+    v = vehicle[0]
+    assert v.volume == rov.VEHICLE_VOLUME and v.p_BoBc_B == list(rov.P_BOBCB_B) and v.p_BoBr_B == [0.0, 0.0, 0.0]
+    assert v.added_mass == list(rov.ADDED_MASS)
+    assert v.linear_damping == list(rov.LINEAR_DAMPING)
+    assert v.quadratic_damping == list(rov.QUADRATIC_DAMPING)
+    _assert_same_hydro_body(hydro_body(v, water.density), rov.vehicle_hydro())
+
+    # The arm links ([8.2], [8.3]): one !Cylinder per link, the module's radius, length, axis,
+    # centre and drag coefficient; the strip-theory bodies built from them are the module's.
+    links = [b for b in water.bodies if b.body != rov.VEHICLE_BODY]
+    assert [b.body for b in links] == list(rov.ARM_BODIES) == list(rov.LINK_CYLINDERS)
+    for cylinder, expected in zip(links, rov.arm_hydro(rho=water.density)):
+        assert isinstance(cylinder, Cylinder), cylinder.body
+        length, axis, centre = rov.LINK_CYLINDERS[cylinder.body]
+        assert cylinder.radius == rov.LINK_RADIUS and cylinder.length == length, cylinder.body
+        assert cylinder.axis_B == list(axis) and cylinder.p_BoC_B == list(centre), cylinder.body
+        assert cylinder.drag_coefficient == rov.LINK_DRAG_COEFFICIENT, cylinder.body
+        _assert_same_hydro_body(hydro_body(cylinder, water.density), expected)
+
+    # The thrusters ([5.2], [5.3], [6]): names, poses, limits, lag, no propeller moment, in order.
+    units = scenario.thrusters.units
+    assert [(u.name, tuple(u.p_BoT_B), tuple(u.axis_B)) for u in units] == [
+        (name, tuple(p), tuple(d)) for name, p, d in rov.THRUSTER_TABLE]
+    for got, expected in zip(thruster_units(scenario), rov.thrusters()):
+        assert (got.name, got.body) == (expected.name, expected.body) == (got.name, rov.VEHICLE_BODY)
+        np.testing.assert_array_equal(got.p_BoT_B, expected.p_BoT_B)
+        np.testing.assert_array_equal(got.axis_B, expected.axis_B)
+        assert (got.max_forward, got.max_reverse) == (rov.T200_MAX_FORWARD, rov.T200_MAX_REVERSE)
+        assert (got.time_constant, got.moment_ratio) == (rov.T200_TIME_CONSTANT, 0.0) == (expected.time_constant, expected.moment_ratio)
+    np.testing.assert_array_equal(allocation_matrix(thruster_units(scenario)), allocation_matrix(rov.thrusters()))
+
+    # The arm: [7.1]'s effort limit on every motor (one value for all), no motor lag; the
+    # hanging rest as the start, with the vehicle level at the origin and at rest.
+    assert scenario.joints.motors.max_torque == [rov.JOINT_EFFORT_LIMIT] and scenario.joints.motors.joints == []
+    assert scenario.joints.motors.time_constant == 0.0
+    assert scenario.initial.joint_positions == list(rov.HANGING_ARM_POSITIONS)
+    assert scenario.initial.p_WBo == [0.0] * 3 and scenario.initial.rpy_WB == [0.0] * 3 and scenario.initial.twist_B == [0.0] * 6
+
+    # And the plant the file names has the module's rigid-body numbers ([2], [8.2]).
+    plant = MultibodyPlant(0.0)
+    _add_model(plant)
+    plant.Finalize()
+    assert plant.GetBodyByName(rov.VEHICLE_BODY).default_mass() == rov.VEHICLE_MASS
+    I = plant.GetBodyByName(rov.VEHICLE_BODY).default_rotational_inertia().CopyToFullMatrix3()
+    np.testing.assert_allclose(I, np.diag(rov.VEHICLE_INERTIA), atol=1e-12)  # Drake keeps it per unit mass
+    for name, mass in rov.ARM_LINK_MASSES.items():
+        assert plant.GetBodyByName(name).default_mass() == mass, name
+    assert [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()] == list(rov.ARM_JOINTS)
+
+
+def test_a_3d_file_of_the_previous_release_loads_to_the_equivalent_scenario(tmp_path):
+    """scenario/legacy.py: a `kind: vehicle3d` file of 0.1 (the BlueROV2 defaults under it, its
+    old keys and tags) loads to the same Scenario as the file written for this release."""
+    import dataclasses
+
+    from auvms_drake.scenario import dump_scenario
+
+    old = tmp_path / "old.yaml"
+    old.write_text(
+        "kind: vehicle3d\n"
+        "name: still\n"
+        "duration: 3.0\n"
+        "disturbance: {frame: none}\n"
+        "current: !ConstantCurrent3D {velocity_W: [0, 0, 0]}\n"
+        "model: {joint_effort_limits: [5, 5, 5, 5]}\n"
+        "open_loop: {wrench_B: [0, 0, 0, 0, 0, 0]}\n"
+    )
+    new = tmp_path / "new.yaml"
+    new.write_text(
+        "extends: bluerov2_heavy_alpha\n"
+        "name: still\n"
+        "duration: 3.0\n"
+        "disturbances: []\n"
+        "current: !ConstantCurrent {velocity_W: [0, 0, 0]}\n"
+        "joints: {motors: {max_torque: [5, 5, 5, 5]}}\n"
+        "open_loop: {wrench_B: [0, 0, 0, 0, 0, 0]}\n"
+    )
+    def same(a, b):
+        # Drake's SimulatorConfig has no ==: compared by its YAML, every other branch as dataclasses.
+        return (dataclasses.replace(a, simulator=None) == dataclasses.replace(b, simulator=None)
+                and dump_scenario(a) == dump_scenario(b))
+
+    a, b = load_scenario(str(old)), load_scenario(str(new))
+    assert same(a, b)
+    # What was translated, and what the shipped file gave underneath.
+    assert a.disturbances == [] and a.joints.motors.max_torque == [5.0] * 4
+    assert type(a.current).__name__ == "ConstantCurrent" and a.current.velocity_W == [0.0] * 3
+    shipped = load_scenario(SCENARIO)
+    assert a.thrusters == shipped.thrusters and a.water == shipped.water and a.controller == shipped.controller
+    assert a.model == shipped.model and a.initial == shipped.initial and a.sensors == shipped.sensors
+    # A 0.1 world push (the study's default wrench when only the frame was given) is the one
+    # !Wrench entry on the vehicle; frame body keeps its frame.
+    for frame in ("world", "body"):
+        old.write_text(f"kind: vehicle3d\ndisturbance: {{frame: {frame}}}\n")
+        new.write_text(f"extends: bluerov2_heavy_alpha\ndisturbances: [!Wrench {{body: bluerov2, frame: {frame}, "
+                       "wrench: [2.0, 1.0, 0.0, 0.0, 0.0, 0.05]}]\n")
+        assert same(load_scenario(str(old)), load_scenario(str(new))), frame
+    # 0.1's 3-D current without a tag (as 0.1's own scenario.yaml dumps wrote its default) was
+    # the Gauss-Markov one; this release's untagged current is the constant one.
+    old.write_text("kind: vehicle3d\ncurrent: {mean_W: [0.1, -0.2, 0.0], time_constant: 5.0}\n")
+    new.write_text("extends: bluerov2_heavy_alpha\ncurrent: !GaussMarkovCurrent {mean_W: [0.1, -0.2, 0.0], time_constant: 5.0}\n")
+    a, b = load_scenario(str(old)), load_scenario(str(new))
+    assert same(a, b) and type(a.current).__name__ == "GaussMarkovCurrent" and a.current.time_constant == 5.0
 
 
 # ---------------------------------------------------------------- options the planar AUVMS uses
@@ -500,7 +680,7 @@ def test_thrusters_without_propellers_need_no_plant_and_lag_the_allocation():
     names = {block.get_input_port(i).get_name() for i in range(block.num_input_ports())}
     outputs = {block.get_output_port(i).get_name() for i in range(block.num_output_ports())}
     assert names == {"wrench_B"} and "spatial_forces" not in outputs and "thrust" in outputs
-    sim = Simulator(block)
+    sim = _budgeted_simulator(block)
     sim.get_mutable_integrator().set_target_accuracy(1e-10)
     ctx = sim.get_mutable_context()
     block.GetInputPort("wrench_B").FixValue(ctx, [30.0, 0.0, 20.0, 0.0, 0.0, 2.0])
@@ -523,7 +703,7 @@ def test_per_channel_sensor_time_constants(plant):
     src = builder.AddSystem(ConstantVectorSource(x1))
     builder.Connect(src.get_output_port(), sensors.GetInputPort("state"))
     diagram = builder.Build()
-    sim = Simulator(diagram)
+    sim = _budgeted_simulator(diagram)
     sim.get_mutable_integrator().set_target_accuracy(1e-10)
     sensors.set_initial_state(sim.get_mutable_context(), x0)
     sctx = sensors.GetMyContextFromRoot(sim.get_context())

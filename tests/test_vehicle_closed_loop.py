@@ -13,14 +13,29 @@ import sys
 import numpy as np
 import pytest
 
-from auvms_drake.run_3d import simulate_vehicle_run
-from auvms_drake.scenario_io import apply_overrides, load_scenario
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation.metrics import tracking_metrics
+from conftest import run
 
 LAWS = ("proposed", "nl-pid", "l-pid")
+# Wall clock one `auvms` command may take (its runs included) before the test fails.
+CLI_TIMEOUT_S = 300.0
 
 
 def auvms(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "auvms_drake.cli", *args], capture_output=True, text=True, cwd=cwd)
+    return subprocess.run([sys.executable, "-m", "auvms_drake.cli", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=CLI_TIMEOUT_S)
+
+
+def closed_loop_run(scenario, law, budget_s=120.0):
+    """(sim, series, metrics) of simulation.simulate_run, the run advanced within a wall-clock
+    budget (conftest.run); metrics: the tracking errors per task axis, over the run and from
+    t = 5 s on."""
+    sim, series = run(scenario, controller=law, budget_s=budget_s)
+    metrics = {"tracking": tracking_metrics(series)}
+    if series["t"][-1] >= 5.0:
+        metrics["tracking_after_5s"] = tracking_metrics(series, after=5.0)
+    return sim, series, metrics
 
 
 @pytest.mark.parametrize("law", LAWS)
@@ -29,7 +44,7 @@ def test_every_law_keeps_the_tool_within_1_cm_after_5_s_under_ideal_conditions(l
     # level arc and the start of the descending one) with an exact model, no noise, no
     # disturbance and still water (scenario bluerov2_ideal).
     scenario = apply_overrides(load_scenario("bluerov2_ideal"), ["duration=25"])
-    _, series, metrics = simulate_vehicle_run(scenario, law)
+    _, series, metrics = closed_loop_run(scenario, law)
     after = metrics["tracking_after_5s"]
     assert list(after) == ["x", "y", "z"]
     worst = max(axis["max_error"] for axis in after.values())
@@ -40,7 +55,7 @@ def test_every_law_keeps_the_tool_within_1_cm_after_5_s_under_ideal_conditions(l
 
 def test_the_desired_path_starts_at_the_tool_and_the_logged_error_is_its_difference():
     scenario = apply_overrides(load_scenario("bluerov2_heavy_alpha"), ["duration=1"])
-    _, series, metrics = simulate_vehicle_run(scenario, "proposed")
+    _, series, metrics = closed_loop_run(scenario, "proposed")
     np.testing.assert_allclose(series["ee_desired"][0], series["p_WT"][0], atol=1e-12)
     e = series["ee_desired"] - series["ee"]
     assert metrics["tracking"]["z"]["max_error"] == pytest.approx(np.abs(e[:, 2]).max(), rel=1e-12)
@@ -50,11 +65,11 @@ def test_the_desired_path_starts_at_the_tool_and_the_logged_error_is_its_differe
 
 def test_a_closed_loop_run_is_reproducible_and_its_seed_matters():
     scenario = apply_overrides(load_scenario("bluerov2_heavy_alpha"), ["duration=1"])
-    _, a, _ = simulate_vehicle_run(scenario, "nl-pid")
-    _, b, _ = simulate_vehicle_run(scenario, "nl-pid")
+    _, a, _ = closed_loop_run(scenario, "nl-pid")
+    _, b, _ = closed_loop_run(scenario, "nl-pid")
     for name in ("q", "v", "q_measured", "tau_ct", "thrust"):
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
-    _, c, _ = simulate_vehicle_run(apply_overrides(scenario, ["seed=1"]), "nl-pid")
+    _, c, _ = closed_loop_run(apply_overrides(scenario, ["seed=1"]), "nl-pid")
     assert not np.array_equal(a["q_measured"], c["q_measured"])
 
 
@@ -100,7 +115,7 @@ def test_cli_montecarlo_and_sweep_run_on_the_3d_vehicle(tmp_path):
 
 
 @pytest.mark.parametrize("setting, message", [
-    ("controller.Kc=[1,2]", "'controller.Kc' = [1.0, 2.0]: the position task has 3 axes (x, y, z)"),
+    ("controller.Kc=[1,2]", "'controller.Kc' = [1.0, 2.0]: expected 1 or 3 values (one per task axis: x, y, z)"),
     ("controller.uncertainty=0", "'controller.uncertainty' = 0.0: must be > 0"),
     ("controller.posture.joint_kp=[1,2]", "'controller.posture.joint_kp' = [1.0, 2.0]: expected 1 or 4 values"),
 ])
@@ -130,23 +145,20 @@ def test_the_reconstructed_disturbance_is_a_known_force_at_the_tool():
     # Exact model, still water, no sensor or thruster lag: the only thing the nominal task
     # dynamics do not explain is a constant world force F pushed at the tool point, so the
     # true lumped task-space disturbance is F itself (J-bar' J' F = F), whatever the motion.
-    from auvms_drake.report.disturbance_reconstruction import reconstruct_general
-    from auvms_drake.vehicle.simulation import build_vehicle_simulation, scenario_plant, vehicle_timeseries
-    from auvms_drake.simulate import advance
+    from auvms_drake.report.disturbance_reconstruction import reconstruct
+    from auvms_drake.scenario.tree import Wrench
+    from auvms_drake.simulation.plant_model import scenario_plant
 
     scenario = apply_overrides(load_scenario("bluerov2_ideal"), ["duration=6"])
     for unit in scenario.thrusters.units:
         unit.time_constant = 0.0
-    plant = scenario_plant(scenario)[0]
+    plant = scenario_plant(scenario).plant
     tool = plant.GetFrameByName(scenario.model.tool_frame)
     F = [0.6, -0.4, 0.5]
-    scenario.disturbance.frame, scenario.disturbance.body = "world", tool.body().name()
-    scenario.disturbance.p_BoQ_B = tool.GetFixedPoseInBodyFrame().translation().tolist()
-    scenario.disturbance.wrench = [*F, 0.0, 0.0, 0.0]
-    sim = build_vehicle_simulation(scenario, controller="nl-pid")
-    advance(sim, scenario.duration)
-    series = vehicle_timeseries(sim)
-    tau_dis = reconstruct_general(series["t"], series["q"], series["v"], series["tau_ct"], sim.control.model)
+    scenario.disturbances = [Wrench(body=tool.body().name(), p_BoQ_B=tool.GetFixedPoseInBodyFrame().translation().tolist(),
+                                    frame="world", wrench=[*F, 0.0, 0.0, 0.0])]
+    sim, series = run(scenario, controller="nl-pid", budget_s=120.0)
+    tau_dis = reconstruct(series["t"], series["q"], series["v"], series["tau_ct"], sim.control.model)
     late = series["t"] >= 1.0
     np.testing.assert_allclose(tau_dis[late].mean(axis=0), F, atol=1e-3)  # measured: 8e-5
     assert np.abs(tau_dis[late] - F).max() < 0.01  # per 10 ms interval too (measured: 1.8e-3 N)

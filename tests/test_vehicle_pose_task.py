@@ -13,28 +13,35 @@ import sys
 
 import numpy as np
 import pytest
-from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, Integrator
 
 from auvms_drake.control.disturbance_estimator import DisturbanceEstimator
 from auvms_drake.control.pose_reference import HeldOrientation
-from auvms_drake.control.trajectory3d import Trajectory3D, Trajectory3DConfig
-from auvms_drake.run_3d import simulate_vehicle_run
-from auvms_drake.scenario_io import apply_overrides, load_scenario
-from auvms_drake.vehicle.closed_loop import initial_estimate
-from auvms_drake.vehicle.simulation import build_vehicle_simulation, scenario_plant
+from auvms_drake.control.task_axes import task_axes
+from auvms_drake.control.trajectory import Trajectory, TrajectoryConfig
+from auvms_drake.scenario import apply_overrides, load_scenario
+from auvms_drake.simulation import build_simulation
+from auvms_drake.simulation.controller import initial_estimate, sized_controller
+from auvms_drake.simulation.metrics import tracking_metrics
+from auvms_drake.simulation.plant_model import scenario_plant
+from conftest import run
 
 LAWS = ("proposed", "nl-pid", "l-pid")
+# Wall clock one `auvms` command may take (its runs included) before the test fails.
+CLI_TIMEOUT_S = 300.0
 
 
 def auvms(*args):
-    return subprocess.run([sys.executable, "-m", "auvms_drake.cli", *args], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "auvms_drake.cli", *args], capture_output=True, text=True,
+                          timeout=CLI_TIMEOUT_S)
 
 
 def test_held_orientation_is_the_point_path_with_zero_rotation():
-    path = Trajectory3D(Trajectory3DConfig(), initial_point_W=[0.1, -0.2, -0.4])
+    # The 3-D study's 60 s path (the shipped scenario's controller.trajectory).
+    path = Trajectory(load_scenario("bluerov2_heavy_alpha").controller.trajectory, initial_point_W=[0.1, -0.2, -0.4])
+    assert path.dimension == 3 and np.ptp([path(t)[0] for t in np.linspace(0.0, 60.0, 61)], axis=0).min() > 0.25
     pose = HeldOrientation(path)
     assert pose.dimension == 6
     for t in (0.0, 3.7, 17.2, 33.0, 59.9, 70.0):
@@ -44,7 +51,7 @@ def test_held_orientation_is_the_point_path_with_zero_rotation():
         np.testing.assert_array_equal(dmu, np.r_[dp, 0.0, 0.0, 0.0])
         np.testing.assert_array_equal(ddmu, np.r_[ddp, 0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="3 axes"):
-        HeldOrientation(Trajectory3D(Trajectory3DConfig(segments=[]), initial_point_W=[0.0, 0.0]))
+        HeldOrientation(Trajectory(TrajectoryConfig(segments=[]), initial_point_W=[0.0, 0.0]))
 
 
 def test_pose_initial_estimate_keeps_the_force_axes_draw_and_scales_the_moments():
@@ -57,7 +64,7 @@ def test_pose_initial_estimate_keeps_the_force_axes_draw_and_scales_the_moments(
 
 
 def _model_at_start(scenario):
-    sim = build_vehicle_simulation(scenario, controller="proposed")
+    sim = build_simulation(scenario, controller="proposed")  # built, not simulated
     ctx = sim.plant.GetMyContextFromRoot(sim.simulator.get_context())
     model = sim.control.model
     terms = model.terms(sim.plant.GetPositions(ctx), sim.plant.GetVelocities(ctx), np.zeros(model.posture.size))
@@ -103,7 +110,7 @@ def test_pose_estimator_learns_a_constant_wrench_at_its_predicted_rate_on_the_re
 
 def _orientation_error_by_drake(scenario, q):
     """phi_W = R_WD angle-axis(R_WD' R_WT) with R_WD = R_WT(q(0)), by Drake's RotationMatrix."""
-    plant = scenario_plant(scenario)[0]
+    plant = scenario_plant(scenario).plant
     tool = plant.GetFrameByName(scenario.model.tool_frame)
     ctx = plant.CreateDefaultContext()
 
@@ -124,8 +131,8 @@ def test_pose_task_under_ideal_conditions(law):
     # bluerov2_pose_ideal (exact model, no noise, no disturbance, still water) over the path's
     # first 25 s: a hold, the 0.6 m step, the level arc and the start of the helix.
     scenario = apply_overrides(load_scenario("bluerov2_pose_ideal"), ["duration=25"])
-    _, series, metrics = simulate_vehicle_run(scenario, law)
-    after = metrics["tracking_after_5s"]
+    _, series = run(scenario, controller=law, budget_s=180.0)
+    after = tracking_metrics(series, after=5.0)  # simulate_run's tracking_after_5s
     assert list(after) == ["x", "y", "z", "rx", "ry", "rz"]
     # Every law: the paper's criterion on the tool point.
     assert max(after[a]["max_error"] for a in "xyz") < 0.01, after
@@ -158,31 +165,49 @@ def test_cli_runs_the_pose_task_and_names_its_axes(tmp_path):
 
 
 def test_pose_task_with_position_gains_is_one_line_error(tmp_path):
-    r = auvms("run", "--scenario", "bluerov2_heavy_alpha", "--controller", "proposed", "--set", "controller.task=pose",
-              "--duration", "0.1", "--no-recording", "--out", str(tmp_path / "x"))
+    # Gains written per position axis (three values) do not fit the pose task's six axes.
+    # (The shipped file's single values stand for every axis of either task.)
+    r = auvms("run", "--scenario", "bluerov2_heavy_alpha", "--controller", "proposed", "--set", "controller.Kc=[5, 5, 5]",
+              "--set", "controller.task=pose", "--duration", "0.1", "--no-recording", "--out", str(tmp_path / "x"))
     assert r.returncode == 2
-    assert "'controller.Kc' = [5.0, 5.0, 5.0]: the pose task has 6 axes" in r.stderr, r.stderr
+    assert "'controller.Kc' = [5.0, 5.0, 5.0]: expected 1 or 6 values (one per task axis: x, y, z, rx, ry, rz)" in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "x").exists()
     r = auvms("run", "--scenario", "bluerov2_heavy_alpha", "--set", "controller.task=wrench", "--duration", "0.1",
               "--no-recording", "--out", str(tmp_path / "y"))
     assert r.returncode == 2 and "'controller.task' = 'wrench': use one of position, pose" in r.stderr, r.stderr
 
 
+POSE_AXES, POSITION_AXES = task_axes("pose", "floating"), task_axes("position", "floating")
+
+
 def test_one_number_fills_one_gain_per_axis_of_the_task():
+    # One number is a one-value list, which stands for every axis of whichever task runs
+    # (simulation/controller.sized_controller fills it: six on the pose task, three on the
+    # position task).
     from auvms_drake.studies.sweep import parse_param
 
     pose, position = load_scenario("bluerov2_pose"), load_scenario("bluerov2_heavy_alpha")
-    assert apply_overrides(pose, ["controller.Kc=4"]).controller.Kc == [4.0] * 6
-    assert apply_overrides(position, ["controller.Kc=4"]).controller.Kc == [4.0] * 3
-    assert parse_param("controller.Gamma=1,3", pose)[1] == [[1.0] * 6, [3.0] * 6]
+    assert list(POSE_AXES) == ["x", "y", "z", "rx", "ry", "rz"] and list(POSITION_AXES) == ["x", "y", "z"]
+    on_pose = apply_overrides(pose, ["controller.Kc=4"]).controller
+    on_position = apply_overrides(position, ["controller.Kc=4"]).controller
+    assert on_pose.Kc == on_position.Kc == [4.0]
+    assert sized_controller(on_pose, POSE_AXES).Kc == [4.0] * 6
+    assert sized_controller(on_position, POSITION_AXES).Kc == [4.0] * 3
+    values = parse_param("controller.Gamma=1,3", pose)[1]
+    assert values == [[1.0], [3.0]]
+    for value, expected in zip(values, (1.0, 3.0)):
+        pose.controller.Gamma = value
+        assert sized_controller(pose.controller, POSE_AXES).Gamma == [expected] * 6
 
 
 def test_a_pose_scenario_file_fills_six_gains_from_one_number(tmp_path):
     path = tmp_path / "pose.yaml"
-    path.write_text("kind: vehicle3d\ncontroller:\n  task: pose\n  Kc: 4\n  Lambda: 2\n  Gamma: [2, 2, 2, 0.002, 0.002, 0.002]\n"
+    path.write_text("extends: bluerov2_heavy_alpha\ncontroller:\n  task: pose\n  Kc: 4\n  Lambda: 2\n"
+                    "  Gamma: [2, 2, 2, 0.002, 0.002, 0.002]\n"
                     "  fuzzy: {Ke: 10, Kd: 3, K1: 0.3, K2: 0.9}\n  nlpid: {KP: 3, KI: 4, KD: 1}\n  lpid: {KP: 1, KI: 1, KD: 0.1}\n")
-    c = load_scenario(str(path)).controller
+    c = sized_controller(load_scenario(str(path)).controller, POSE_AXES)
     assert c.Kc == [4.0] * 6 and c.Lambda == [2.0] * 6 and c.fuzzy.Kd == [3.0] * 6 and c.lpid.KD == [0.1] * 6
+    assert c.Gamma == [2.0, 2.0, 2.0, 0.002, 0.002, 0.002]
 
 
 @pytest.mark.parametrize("value", ["[1]", "{a: 1}"])
@@ -214,7 +239,16 @@ def test_table2_and_montecarlo_on_the_pose_task_print_mrad_and_an_orientation_no
     assert "rx: ME" in r.stdout and "mrad" in r.stdout
     md = (tmp_path / "t2" / "table2.md").read_text()
     assert "(mm; rx, ry, rz: mrad)" in md and "rz ME" in md
-    assert (tmp_path / "t2" / "table2.csv").read_text().splitlines()[0].endswith("whole_run_m_or_rad,after_5s_m_or_rad")
+    # The CSV names each row's unit: m on the point's axes, rad on the orientation's (x s^0.5 for L2).
+    import csv
+
+    with open(tmp_path / "t2" / "table2.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == ["controller", "axis", "metric", "whole_run", "after_5s", "paper", "unit"]
+    units = {(row["axis"], row["metric"]): row["unit"] for row in rows}
+    assert units[("x", "max_error")] == "m" and units[("rz", "rms")] == "rad"
+    assert units[("z", "l2")] == "m s^0.5" and units[("rx", "l2")] == "rad s^0.5"
+    assert {row["axis"] for row in rows} == {"x", "y", "z", "rx", "ry", "rz"} and len(rows) == 3 * 6 * 3
     r = auvms("montecarlo", "--scenario", "bluerov2_pose", "--runs", "1", "--controllers", "proposed", "--duration", "0.3",
               "--out", str(tmp_path / "mc"))
     assert r.returncode == 0, r.stderr

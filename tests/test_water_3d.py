@@ -20,7 +20,7 @@ from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from auvms_drake.water import HydroBody, add_water, shapes
 from auvms_drake.water.body import DragElement
-from auvms_drake.water.fossen import coriolis_matrix, shift_matrix, skew
+from auvms_drake.water.fossen import shift_matrix
 
 RHO = 1000.0
 G = 9.81

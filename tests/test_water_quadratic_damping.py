@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from auvms_drake.scenario import HydrodynamicDragConfig
+from auvms_drake.planar.parameters import PlanarDrag
 from auvms_drake.water import HydroBody, shapes
 from auvms_drake.water.fossen import damping_force
 from auvms_drake.water.stacked import StackedDrag
@@ -63,6 +63,8 @@ def planar_tensor(c):
 
 
 PAPER = dict(Xuu=100.0, Yvv=200.0, Yrr=80.0, Nvv=60.0, Nrr=100.0)
+# Appendix A's linear hull damping (the planar drag's defaults in release 0.1; PlanarDrag's are zero).
+PAPER_LINEAR = dict(Xu=70.0, Yv=100.0, Yr=40.0, Nv=30.0, Nr=50.0)
 
 
 @pytest.mark.parametrize("which", ["tensor", "column", "diagonal"])
@@ -102,17 +104,19 @@ def test_fossen_damping_force_with_the_tensor(rng):
 def test_planar_hull_coupled_drag_on_the_planar_plant(rng):
     """The Drag system on the planar plant (prismatic x, y, revolute psi, th1, th2) with the
     hull's Appendix A law as HydroBody: equals X, Y, N written here, mapped to [x, y, psi]."""
-    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.multibody.plant import MultibodyPlant
 
-    from auvms_drake.planar.plant import add_auvms_plant
+    from auvms_drake.scenario import load_scenario
+    from auvms_drake.simulation.plant_model import add_model
     from auvms_drake.water import Drag
 
-    cfg = HydrodynamicDragConfig()
+    cfg = PlanarDrag(**PAPER_LINEAR, **PAPER)
     D_l = np.zeros((6, 6))
     D_l[0, 0], D_l[1, 1], D_l[1, 5], D_l[5, 1], D_l[5, 5] = cfg.Xu, cfg.Yv, cfg.Yr, cfg.Nv, cfg.Nr
     hull = HydroBody("hull", linear_damping=D_l, quadratic_damping=planar_tensor(vars(cfg)))
-    builder = DiagramBuilder()
-    plant, _ = add_auvms_plant(builder)
+    plant = MultibodyPlant(0.0)
+    add_model(plant, load_scenario("paper").model)
+    plant.Finalize()
     drag = Drag(plant, [hull])
     context = drag.CreateDefaultContext()
     for _ in range(30):

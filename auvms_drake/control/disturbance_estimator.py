@@ -29,7 +29,6 @@ adjugate in plain floats for m <= 3, numpy's solve above.
 # yaml_load_typed (scenario/tree.py), which needs its field types as types, not strings.
 
 import dataclasses as dc
-import typing
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem

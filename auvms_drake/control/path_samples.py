@@ -3,7 +3,7 @@
 Pure Python/NumPy. A path class sets `dimension` (m, its task axes) and defines
 `floats(t)`, the 3m floats [mu_d, mu_d', mu_d''] that DesiredTrajectory outputs; this base
 adds `path(t)` and `path.sample(times)` for plots, logs and tests (trajectory.Trajectory,
-trajectory3d.Trajectory3D, pose_reference.HeldOrientation).
+pose_reference.HeldOrientation).
 """
 
 from __future__ import annotations

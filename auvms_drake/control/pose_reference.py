@@ -8,7 +8,7 @@ angular velocity and acceleration, and the desired task is
 
     mu_d = [p_d; 0],  mu_d' = [p_d'; 0],  mu_d'' = [p_d''; 0]   (6 each; m, rad and their rates)
 
-where p_d is any 3-axis path (trajectory3d.Trajectory3D). The task error mu_d - mu is then
+where p_d is any 3-axis path (trajectory.Trajectory). The task error mu_d - mu is then
 [p_d - p_WT; -phi_W]: the position error and the rotation (axis-angle, in W) that takes the
 tool back to D. `floats(t)` gives the 18 floats DesiredTrajectory outputs.
 """

@@ -1,7 +1,7 @@
-"""Block `DesiredTrajectory`: mu_d(t) and its derivatives (trajectory.py, trajectory3d.py).
+"""Block `DesiredTrajectory`: mu_d(t) and its derivatives (trajectory.py, pose_reference.py).
 
 Python LeafSystem, a function of time only. For a trajectory of m axes (its `dimension`:
-2 for the planar Trajectory, that of the path for Trajectory3D):
+2 for the planar AUVMS's tool point, 3 in 3-D, 6 for the pose task):
     output mu_desired (3m)   [mu_d, mu_d', mu_d''] in W: m, m/s, m/s^2
                              (planar: [x_d, y_d, x_d', y_d', x_d'', y_d''])
 

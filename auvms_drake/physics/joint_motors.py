@@ -45,13 +45,13 @@ def joint_selection(plant, joint_names) -> np.ndarray:
 def JointMotors(max_torque, time_constant: float = 0.0, period: float | None = None, selection=None):
     """The joint-motor block; ports in the module docstring.
 
-    max_torque: k limits (> 0); time_constant T >= 0 (0: no lag); period: the command latch
+    max_torque: k limits (> 0; inf: none); time_constant T >= 0 (0: no lag); period: the command latch
     (None: none); selection: nv x k (None: no generalized_force output).
     """
     tmax = np.asarray(max_torque, dtype=float).reshape(-1)
     k = len(tmax)
-    if k == 0 or not np.all(tmax > 0) or not np.all(np.isfinite(tmax)):
-        raise ValueError(f"joint motor limits must be finite and > 0, got {tmax.tolist()}")
+    if k == 0 or not np.all(tmax > 0):  # NaN fails the comparison too
+        raise ValueError(f"joint motor limits must be > 0 (inf: none), got {tmax.tolist()}")
     if not (time_constant >= 0 and math.isfinite(time_constant)):
         raise ValueError(f"joint motor time_constant must be >= 0, got {time_constant!r}")
     builder = DiagramBuilder()

@@ -20,7 +20,7 @@ vector is scaled by
 so every thruster is within its limit and the delivered wrench B (s f) = s w keeps the
 direction of the request (when w is in the range of B; otherwise of its projection B pinv(B) w).
 The scale s is reported (1 = no saturation). The planar AUVMS's four thrusters use it too
-(auvms_drake/planar/thrusters.py: poses in the hull's plane, wrench axes X, Y, N). It is not the largest
+(paper.yaml: poses in the hull's plane, wrench axes X, Y, N). It is not the largest
 feasible wrench in that direction: pinv ignores the null space of B, which a QP
 (min |B f - w|^2 + eps |f|^2 subject to -rev <= f <= fwd, or max s subject to B f = s w)
 could use to shift load onto stronger (forward) directions. The QP would give more authority
@@ -60,8 +60,8 @@ class Thruster:
     body:              the name of the plant body B that carries it
     p_BoT_B:           position of the thrust point T in B (m)
     axis_B:            unit direction of forward thrust in B (normalised on validation)
-    max_forward:       largest forward thrust (N, > 0)
-    max_reverse:       largest reverse thrust magnitude (N, > 0); the command range is
+    max_forward:       largest forward thrust (N, > 0; inf: none)
+    max_reverse:       largest reverse thrust magnitude (N, > 0; inf: none); the command range is
                        [-max_reverse, +max_forward]
     time_constant:     first-order lag T of  T f' = f_cmd - f  (s, >= 0; 0 = no lag)
     moment_ratio:      reaction moment about +axis per newton of thrust (m; Drake
@@ -89,8 +89,8 @@ class Thruster:
         n = math.sqrt(float(d @ d))
         if not n > 1e-12:
             raise ValueError(f"{where}.axis_B must be a nonzero vector, got {d.tolist()}")
-        for key in ("max_forward", "max_reverse"):
-            value = _number(getattr(self, key), f"{where}.{key}")
+        for key in ("max_forward", "max_reverse"):  # .inf: no limit
+            value = _number(getattr(self, key), f"{where}.{key}", may_be_infinite=True)
             if not value > 0:
                 raise ValueError(f"{where}.{key} must be > 0, got {value!r}")
         tc = _number(self.time_constant, f"{where}.time_constant")
@@ -189,14 +189,14 @@ def fossen_to_drake(w):
 drake_to_fossen = fossen_to_drake
 
 
-def _number(value, where):
+def _number(value, where, may_be_infinite=False):
     if isinstance(value, bool):
         raise ValueError(f"{where} must be a number, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{where} must be a number, got {value!r}") from None
-    if not math.isfinite(x):
+    if math.isnan(x) or (math.isinf(x) and not may_be_infinite):
         raise ValueError(f"{where} must be finite, got {value!r}")
     return x
 

@@ -20,8 +20,8 @@ inside them, so the delivered thrust never exceeds a limit either.
 A vehicle that commands only some wrench components names them (wrench_axes, e.g.
 ("X", "Y", "N") for a hull in the horizontal plane: the input is [X, Y, N] and the other
 components are requested as zero). propellers=False leaves Propeller out, for a plant that
-takes the thrust as a generalized force computed elsewhere (the planar AUVMS:
-planar/thrusters.py); the block then needs no plant.
+takes the thrust as a generalized force computed elsewhere (the planar fast path:
+planar/forces.py); the block then needs no plant.
 
 Block `Thrusters` (Diagram):
     input  wrench_B (6)           command="wrench": requested wrench on the carrying body

@@ -56,9 +56,7 @@ def ThrustGeneralizedForce(B):
 
 def _form(entry, params: RigidBodyParams, key: str):
     """(frame, where) of a scenario disturbance entry in the fast path: where is 'hull' or 'ee'."""
-    from auvms_drake.scenario.tree import JointTorques
-
-    if isinstance(entry, JointTorques):
+    if hasattr(entry, "joints"):  # joint torques (scenario.tree.JointTorques); else a wrench
         if list(entry.joints) != ["th1", "th2"] and set(entry.joints) - {"th1", "th2"}:
             raise ScenarioError(f"scenario key '{key}.joints' = {entry.joints}: the planar fast path has th1 and th2")
         return "joints", None

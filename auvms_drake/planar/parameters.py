@@ -201,9 +201,14 @@ def fast_path_parameters(plant, base, bodies, friction_cfg, motor_joints, key: s
         joints = list(friction_cfg.joints) or list(motor_joints)
         if joints != list(JOINTS):
             raise ScenarioError(f"scenario key '{key}': the planar fast path has friction on {list(JOINTS)}, the scenario on {joints}")
-        fill = {1: lambda a: [float(a[0])] * 2, 2: lambda a: [float(x) for x in a]}
-        friction = PlanarFriction(True, fill[len(friction_cfg.coulomb)](friction_cfg.coulomb),
-                                  fill[len(friction_cfg.viscous)](friction_cfg.viscous), friction_cfg.smoothing_velocity)
+        def fill(values, name):  # one value for both joints, or one per joint
+            if len(values) not in (1, 2):
+                raise ScenarioError(f"scenario key 'joints.friction.{name}' = {[float(x) for x in values]}: "
+                                    f"expected 1 or 2 values (one per joint)")
+            return [float(x) for x in values] * (2 if len(values) == 1 else 1)
+
+        friction = PlanarFriction(True, fill(friction_cfg.coulomb, "coulomb"), fill(friction_cfg.viscous, "viscous"),
+                                  friction_cfg.smoothing_velocity)
     return FastPathParameters(params, drag, added, friction)
 
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import html
 import pathlib
+import re
 import shutil
 import subprocess
 
@@ -172,14 +173,35 @@ def overview_dot(diagram) -> str:
     return "\n".join(lines) + "\n"
 
 
+# Drake's graph names each system by its process-wide system id (digraph _N, clusterNdiagram,
+# clustersNin, sN, sNin, sNout), which depends on how many systems the process made before.
+_DRAKE_ID = re.compile(r"(?m)(^digraph _|^subgraph clusters?|^s|-> s)(\d+)(?=[a-z]*[ :{])")
+
+
+def _reproducible(drake_dot: str) -> str:
+    """Drake's DOT text made the same for the same diagram in any process: the system ids
+    renumbered 0, 1, ... in order of first appearance (the systems' order), and each run of
+    edge lines sorted (Drake lists them in its connection map's order, keyed by pointer)."""
+    numbers = {}
+    text = _DRAKE_ID.sub(lambda m: m.group(1) + str(numbers.setdefault(m.group(2), len(numbers))), drake_dot)
+    lines, run = [], []
+    for line in text.split("\n"):
+        if " -> " in line:
+            run.append(line)
+            continue
+        lines += sorted(run) + [line]
+        run = []
+    return "\n".join(lines + sorted(run))
+
+
 def full_dot(diagram) -> str:
     """Drake's own graph of every system and port (two levels: sub-diagrams opened)."""
-    return diagram.GetGraphvizString(max_depth=2, options={"plant/split": "I/O"})
+    return _reproducible(diagram.GetGraphvizString(max_depth=2, options={"plant/split": "I/O"}))
 
 
 def controller_dot(controller_diagram) -> str:
     """Drake's graph of the controller sub-diagram alone."""
-    return controller_diagram.GetGraphvizString(max_depth=1)
+    return _reproducible(controller_diagram.GetGraphvizString(max_depth=1))
 
 
 def render_graphs(diagram, directory, controller_diagram=None) -> tuple[list[pathlib.Path], bool]:

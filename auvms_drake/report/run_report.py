@@ -4,7 +4,7 @@ becomes --out only when all is written; report/outputs.atomic_directory):
     timeseries.npz   every logged array (simulation/series.py), with the name arrays
                      (q_names, v_names, thruster_names, task_axes, ...) and the units
     timeseries.csv   one column per component of every time series, named from those
-                     names with the unit last (x_m, th1_rad, t1_N, task_force_x_N, ...)
+                     names with the unit last (x_x_m, th1_q_rad, t1_N, ee_x_m, task_force_x_N, ...)
     metrics.json     the summary (simulation/metrics.py) and its "units"
     scenario.yaml    the resolved scenario (loads back to the same run)
     recording.html   the Meshcat replay (report/recording.py), unless record=False

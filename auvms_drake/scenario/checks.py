@@ -80,6 +80,11 @@ def _get(obj, dotted: str):
 
 def validate(scenario: Scenario) -> None:
     """Raises ScenarioError naming the first key whose value cannot be run."""
+    if not scenario.model.file:
+        raise ScenarioError(
+            "scenario key 'model.file' = '': name the vehicle's URDF or SDF, or start from a shipped scenario "
+            "with 'extends: paper' (a planar file of auvms-drake 0.1 took the paper's AUVMS by default)"
+        )
     for path, value in schema.leaves(scenario):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             continue

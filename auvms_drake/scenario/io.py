@@ -177,14 +177,19 @@ def read_text_file(path, what: str = "scenario file", shown=None) -> str:
     return text
 
 
-def _parse(text: str, source: str, line_offset: int = 0, column_offset: int = 0):
-    """YAML data of `text`; ScenarioError 'SOURCE:LINE:COLUMN: not valid YAML: ...'."""
+def _parse(text: str, source: str, column_offset: int | None = None):
+    """YAML data of `text`; ScenarioError 'SOURCE:LINE:COLUMN: not valid YAML: ...' (a file),
+    or 'SOURCE: not valid YAML at column C: ...' for one line whose first `column_offset`
+    characters are not the user's (a --set value)."""
     try:
         return yaml_load_data(data=text) if text.strip() else {}
     except Exception as e:  # the YAML parser's own message is multi-line
         problem = getattr(e, "problem", None) or " ".join(str(e).split())
         mark = getattr(e, "problem_mark", None)
-        where = f":{mark.line + 1 - line_offset}:{mark.column + 1 - column_offset}" if mark is not None else ""
+        if column_offset is not None:
+            where = f" at column {max(1, mark.column + 1 - column_offset)}" if mark is not None else ""
+            raise ScenarioError(f"{source}: not valid YAML{where}: {problem}") from None
+        where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
         raise ScenarioError(f"{source}{where}: not valid YAML: {problem}") from None
 
 
@@ -298,7 +303,7 @@ def apply_overrides(scenario: Scenario, overrides: typing.Sequence[str]) -> Scen
         if parts[0] == "extends":
             raise ScenarioError(f"--set '{item}': 'extends' is a file's own key; give --scenario instead")
         # The value alone, as typed (`v: ` keeps a leading tag's meaning; 3 columns of it).
-        parsed = _parse(f"v: {value.strip() or chr(39) * 2}", f"--set {key} value {value.strip()!r}", column_offset=3)
+        parsed = _parse(f"v: {value.strip() or chr(39) * 2}", f"--set {key}={value.strip()}", column_offset=3)
         node = parsed.get("v") if isinstance(parsed, dict) else None
         for part, tag in zip(reversed(parts), reversed(_tags_for(scenario, parts))):
             if isinstance(node, dict) and tag and "_tag" not in node:

@@ -96,6 +96,12 @@ def translate(data: dict, source: str) -> dict:
     if "extends" in data:
         raise ScenarioError(f"{source}: a 0.1 file ('kind: vehicle3d') cannot also have 'extends'")
     data["extends"] = "bluerov2_heavy_alpha"
+    current = data.get("current")
+    if isinstance(current, dict) and "_tag" not in current:
+        # 0.1's 3-D current was Union[GaussMarkovCurrent3D, ConstantCurrent3D]: untagged (as its
+        # own dumps wrote the default) meant the Gauss-Markov one; this release's first option is
+        # the constant current.
+        current["_tag"] = "!GaussMarkovCurrent3D"
     _retag(data)
     model = data.get("model")
     if isinstance(model, dict) and "joint_effort_limits" in model:

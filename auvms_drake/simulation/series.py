@@ -8,7 +8,7 @@ v_measured; p_WBo (m), rpy_WB (rad) and nu_B = [u, v, w, p, q, r] (m/s, rad/s, i
 vehicle; p_WT (m), the tool point in W (with a tool frame); thrust (delivered) and
 thrust_command (after the allocation and limits), N per thruster; saturation_scale (wrench
 commands); joint_torque (the motors' applied torques); current (m/s, in W);
-wrench_command_B (the held body wrench the controller or the open loop asks for). With a
+wrench_command_B (the held body wrench a controller asks for; closed loop only). With a
 controller: tau_ct, feedback (S), tau_dis_hat per task axis, held (row k + 1 holds what was
 computed at t_k and acted over [t_k, t_k+1]; row 0 the first command, the holds are latched
 at t = 0); ee = the task's mu (the tool point's axes, then a pose task's orientation error);
@@ -112,7 +112,7 @@ SERIES_ORDER = ("t", "q", "v", "q_measured", "v_measured", "p_WBo", "rpy_WB", "n
                 "thrust_command", "saturation_scale", "joint_torque", "current", "wrench_command_B",
                 "ee", "ee_desired", "tau_ct", "feedback", "tau_dis_hat", "tau_dis")
 # The closed loop's channels per task axis: name stem and the unit of a translational axis.
-_TASK_COLUMNS = {"ee": ("tool_{}", "m"), "ee_desired": ("tool_desired_{}", "m"), "tau_ct": ("task_force_{}", "N"),
+_TASK_COLUMNS = {"ee": ("ee_{}", "m"), "ee_desired": ("tool_desired_{}", "m"), "tau_ct": ("task_force_{}", "N"),
                  "feedback": ("feedback_{}", None), "tau_dis_hat": ("disturbance_estimate_{}", "N"),
                  "tau_dis": ("disturbance_true_{}", "N")}
 # The feedback S has the unit of what it stands for in each law (docs/control.md 4, 6): the

@@ -62,8 +62,8 @@ from auvms_drake.simulation.plant_model import (
     initial_state,
     motor_selection,
     plant_layout,
-    scenario_water_bodies,
 )
+from auvms_drake.simulation.water_bodies import scenario_water_bodies
 
 
 @dc.dataclass
@@ -282,6 +282,8 @@ def add_auvms(builder, scenario, command_period: float | None = None, thruster_c
             friction = JointFriction(plant, joints, _fill(friction_cfg.coulomb, n, "joints.friction.coulomb", "one per joint"),
                                      _fill(friction_cfg.viscous, n, "joints.friction.viscous", "one per joint"),
                                      friction_cfg.smoothing_velocity)
+        except ScenarioError:
+            raise  # already names its key (_fill)
         except ValueError as e:
             raise ScenarioError(f"scenario key 'joints.friction': {e}") from None
         friction = builder.AddNamedSystem("joint_friction", friction)

@@ -53,7 +53,7 @@ class BatchError(ValueError):
 class RunSpec:
     run_id: str  # unique in the batch; also the file name under runs/
     controller: str
-    scenario_yaml: str  # the resolved scenario (scenario_io.dump_scenario)
+    scenario_yaml: str  # the resolved scenario (scenario.dump_scenario)
     labels: dict = dataclasses.field(default_factory=dict)  # what this run varies
 
     def manifest_entry(self) -> dict:

@@ -34,6 +34,7 @@ from auvms_drake.errors import ScenarioError
 from auvms_drake.report.outputs import write_atomically
 from auvms_drake.report.plotting import moving_rms, save_figure
 from auvms_drake.scenario import apply_overrides, broadcast_value, dump_scenario
+from auvms_drake.scenario.io import check_keys_and_types
 from auvms_drake.scenario.tree import Scenario
 from auvms_drake.studies.batch import RunSpec, controllers_of, load_series, record_metric
 
@@ -80,12 +81,25 @@ def _current_value(scenario: Scenario, key: str):
         elif hasattr(node, part):
             node = getattr(node, part)
         else:
-            raise ScenarioError(f"--param '{key}': unknown scenario key")
+            _unknown_key(key)
     return node
 
 
+def _unknown_key(key: str):
+    """ScenarioError for an unknown --param key in the words --set and a file use (a close
+    match, a wrong case, or where a key of auvms-drake 0.1 lives now)."""
+    data = None
+    for part in reversed(key.split(".")):
+        data = {part: data}
+    try:
+        check_keys_and_types(Scenario, data)
+    except ScenarioError as e:
+        raise ScenarioError(f"--param '{key}': {e}") from None
+    raise ScenarioError(f"--param '{key}': unknown scenario key")
+
+
 def parse_param(text: str, scenario: Scenario) -> tuple[str, list]:
-    """('controller.Kc', [[5, 5], [10, 10], ...]) from 'controller.Kc=5,10'."""
+    """('controller.Kc', [[5], [10], ...]) from 'controller.Kc=5,10' (a number for a list: scenario.broadcast_value)."""
     if "=" not in text:
         raise ScenarioError(f"--param '{text}': expected KEY=V1,V2,... or KEY=START:STOP:N")
     key, spec = (s.strip() for s in text.split("=", 1))

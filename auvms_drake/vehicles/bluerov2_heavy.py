@@ -15,7 +15,7 @@ S = diag(1, -1, -1); diagonal 6 x 6 matrices are unchanged ([1]).
   of the vehicle ([2]-[4], benchmark set) as a water.HydroBody, Fossen order.
 - `arm_hydro()`: each arm link as a solid cylinder of radius 0.02 m ([8.2], [8.3]), through
   water.shapes.cylinder (strip-theory added mass and drag, Cd 1.1 per [8.3]).
-- `level_trim` (in vehicle/model.py, needs Drake) sizes the trim float of [8.5].
+- `level_trim` (in water/trim.py, needs Drake) sizes the trim float of [8.5].
 """
 
 from __future__ import annotations
