@@ -10,8 +10,10 @@ thrust_command (after the allocation and limits), N per thruster; saturation_sca
 commands); joint_torque (the motors' applied torques); current (m/s, in W);
 wrench_command_B (the held body wrench a controller asks for; closed loop only). With a
 controller: tau_ct, feedback (S), tau_dis_hat per task axis, held (row k + 1 holds what was
-computed at t_k and acted over [t_k, t_k+1]; row 0 the first command, the holds are latched
-at t = 0); ee = the task's mu (the tool point's axes, then a pose task's orientation error);
+computed at t_k and acted over [t_k, t_k+1]; row 0, as every row 0, is taken at
+initialization: the holds are latched there on the initial measurement, so it equals row 1
+without sensor noise, and with noise differs by the noise source's first draw at t = 0, which
+comes before the first sample); ee = the task's mu (the tool point's axes, then a pose task's orientation error);
 ee_desired; controller_name. Name arrays: q_names, v_names, joint_q_names, joint_v_names,
 thruster_names, actuator_names (the motor joints), task_axes, and the units (q_units,
 v_units, actuator_units); thrust limits thrust_max_forward, thrust_max_reverse (N);
