@@ -37,6 +37,18 @@ def R_BW(rpy):
     return np.transpose(R_WB, (0, 2, 1))
 
 
+def _hide_unused(ax, left_rows, right_rows):
+    """Grids on the panels in use, the others hidden; the time axis labelled under each
+    column's last panel (a shared x axis hides the labels of every panel but the bottom one)."""
+    for column, rows in ((0, left_rows), (1, right_rows)):
+        for a in ax[rows:, column]:
+            a.set_visible(False)
+        for a in ax[:rows, column]:
+            grid(a)
+        ax[rows - 1, column].tick_params(labelbottom=True)
+        ax[rows - 1, column].set_xlabel("t (s)")
+
+
 def pose_figure(series, title):
     t = series["t"]
     planar = _planar(series)
@@ -52,12 +64,7 @@ def pose_figure(series, title):
     for k, (angle, i) in enumerate(angles):
         ax[k, 1].plot(t, DEG * rpy[:, i], color="tab:purple", lw=1.0)
         ax[k, 1].set_ylabel(f"{angle} (deg)")
-    for a in ax[len(angles):, 1]:
-        a.set_visible(False)
-    for a in ax.flat:
-        grid(a)
-    for a in ax[-1]:
-        a.set_xlabel("t (s)")
+    _hide_unused(ax, len(positions), len(angles))
     what = "heading (the planar base)" if planar else "attitude R_WB = Rz(yaw) Ry(pitch) Rx(roll)"
     fig.suptitle(f"{title}: position of the vehicle origin Bo in W (z up) and {what}")
     return fig
@@ -80,12 +87,7 @@ def body_velocity_figure(series, title):
     for k, (name, i) in enumerate(angular):
         ax[k, 1].plot(t, DEG * nu[:, i], color="tab:purple", lw=1.0)
         ax[k, 1].set_ylabel(f"{name} (deg/s)")
-    for a in ax[len(angular):, 1]:
-        a.set_visible(False)
-    for a in ax.flat:
-        grid(a)
-    for a in ax[-1]:
-        a.set_xlabel("t (s)")
+    _hide_unused(ax, len(linear), len(angular))
     ax[0, 0].legend(loc="best", fontsize=8, frameon=False)
     components = "[u, v, r]" if planar else "[u, v, w, p, q, r]"
     fig.suptitle(f"{title}: body velocity {components} in the vehicle frame B")

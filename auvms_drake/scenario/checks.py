@@ -62,6 +62,17 @@ _CHOICES = {
 }
 
 
+def one_per_entry(values, n, key, what) -> list:
+    """n floats from a ONE_FILLS_ALL list: one value (for every entry) or n values;
+    ScenarioError naming the key otherwise (when the model sets n: per task axis, joint, motor)."""
+    values = [float(x) for x in values]
+    if len(values) == 1:
+        return values * n
+    if len(values) != n:
+        raise ScenarioError(f"scenario key '{key}' = {values}: expected 1 or {n} values ({what})")
+    return values
+
+
 def _field(path: str) -> str:
     """The last field name of a dotted path without indices: 'thrusters.units[0].p_BoT_B[1]' -> 'p_BoT_B'."""
     return re.sub(r"\[\d+\]", "", path).rsplit(".", 1)[-1]
@@ -270,4 +281,4 @@ def validate_montecarlo(mc) -> None:
             raise ScenarioError(f"scenario key '{key}.high' = {dist.high}: must be > 0")
 
 
-__all__ = ["validate", "validate_montecarlo", "uncertain_names", "SIZES", "ONE_FILLS_ALL", "TASK_AXIS_KEYS", "SCHEMES"]
+__all__ = ["validate", "validate_montecarlo", "uncertain_names", "one_per_entry", "SIZES", "ONE_FILLS_ALL", "TASK_AXIS_KEYS", "SCHEMES"]

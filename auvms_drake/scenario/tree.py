@@ -41,6 +41,8 @@ from auvms_drake.control.pid import PIDGains
 from auvms_drake.control.trajectory import TrajectoryConfig
 from auvms_drake.physics.current import ConstantCurrent, GaussMarkovCurrent
 from auvms_drake.physics.sensors import StateSensorConfig
+from auvms_drake.scenario.batch_tree import BatchConfig, Distribution, MonteCarloConfig, Normal, Uniform
+from auvms_drake.scenario.control_tree import IMPLEMENTATIONS, TASK_MODELS, TASKS, ControllerConfig, PostureConfig
 
 
 def _f(*values):
@@ -294,133 +296,6 @@ class InitialState:
     joint_positions: typing.List[float] = _empty()
     joint_velocities: typing.List[float] = _empty()
     p_WT: typing.List[float] = _empty()
-
-
-# ---------------------------------------------------------------- controller
-@dc.dataclass
-class PostureConfig:
-    """The null-space posture loop (redundancy resolution, docs/control.md 9.3).
-
-    PID on the vehicle's attitude error (roll and pitch to level, heading to its initial
-    value; an SO(3) error, rad; a planar base has the heading only, with the yaw gains) and
-    on every arm joint's error to its initial position, as accelerations through the nominal
-    inverse dynamics, projected so that the tool does not feel them. Gains 1/s^2, 1/s,
-    1/s^3; attitude: [roll, pitch, yaw]; joints: one value per joint, or one for every joint.
-    integral_limit bounds each integrated error (rad s).
-    """
-
-    attitude_kp: typing.List[float] = _f(4.0, 4.0, 4.0)
-    attitude_kd: typing.List[float] = _f(4.0, 4.0, 4.0)
-    attitude_ki: typing.List[float] = _f(2.0, 2.0, 2.0)
-    joint_kp: typing.List[float] = _f(4.0)
-    joint_kd: typing.List[float] = _f(4.0)
-    joint_ki: typing.List[float] = _f(2.0)
-    integral_limit: float = 1.0
-
-
-TASKS = ("position", "pose")
-TASK_MODELS = ("general", "planar")
-IMPLEMENTATIONS = ("blocks", "fused")
-
-
-@dc.dataclass
-class ControllerConfig:
-    """The paper's three laws on the tool point (sections 3-4; docs/control.md).
-
-    task "position": the tool point p_WT, axes [x, y, z] of W ([x, y] on a planar base);
-    "pose" (floating base): also the tool frame's orientation error from its initial
-    orientation, an SO(3) rotation vector in W, axes [x, y, z, rx, ry, rz] (rad, N m).
-    Kc, Lambda, Gamma, fuzzy, nlpid, lpid: per task axis. uncertainty: the controller's
-    nominal model holds `uncertainty` x the true dynamic parameters (0.8: the paper's 20 %
-    model error); uncertainty_factors overrides single ones (general task model: the
-    categories of control/nominal_plant.UNCERTAINTY_CATEGORIES; planar: the parameters of
-    planar/task_space.UNCERTAIN_PARAMETERS). period: the control sample (s).
-
-    task_model "general": the task model and redundancy resolution of any AUVMS (a second
-    MultibodyPlant parsed from the same model, with its M, J and bias terms); "planar": the
-    hand-expanded fast path for the paper's AUVMS (planar/task_model.py), tested equal.
-    implementation "blocks": one LeafSystem per block of Fig. 6, drawn by name in the diagram
-    graph; "fused": the same functions in one LeafSystem, bit-identical outputs, faster (for
-    batches).
-    """
-
-    period: float = 0.01
-    task: str = "position"
-    task_model: str = "general"
-    implementation: str = "blocks"
-    Kc: typing.List[float] = _f(5.0)
-    Lambda: typing.List[float] = _f(3.0)
-    Gamma: typing.List[float] = _f(2.0)
-    uncertainty: float = 1.0
-    uncertainty_factors: typing.Dict[str, float] = dc.field(default_factory=dict)
-    fuzzy: FuzzyPIDConfig = dc.field(default_factory=FuzzyPIDConfig)
-    lpid: PIDGains = dc.field(default_factory=PIDGains)
-    nlpid: PIDGains = dc.field(default_factory=PIDGains)
-    estimator: DisturbanceEstimatorConfig = dc.field(default_factory=DisturbanceEstimatorConfig)
-    posture: PostureConfig = dc.field(default_factory=PostureConfig)
-    trajectory: TrajectoryConfig = dc.field(default_factory=TrajectoryConfig)
-
-
-# ---------------------------------------------------------------- batches
-@dc.dataclass
-class Uniform:
-    """Uniform on [low, high] (low == high fixes the value)."""
-
-    low: float = 0.0
-    high: float = 1.0
-
-
-@dc.dataclass
-class Normal:
-    """Gaussian N(mean, std^2), truncated to [low, high] by redrawing."""
-
-    mean: float = 0.0
-    std: float = 1.0
-    low: float = -math.inf
-    high: float = math.inf
-
-
-Distribution = typing.Union[Uniform, Normal]
-
-
-@dc.dataclass
-class MonteCarloConfig:
-    """What `auvms montecarlo` randomizes, one independent draw per run (docs/batch.md).
-
-    Draw i of a batch with seed s comes from numpy's generator seeded [s, 7, i]; every
-    controller gets the same draws, so their comparison is paired. OPEN choices:
-    - uncertainty_factor: each of the controller model's parameters (the task model's
-      uncertainty names) gets its own factor; U(0.7, 1.3) brackets the paper's uniform 0.8
-      by model errors of either sign.
-    - current_speed (m/s) and current_direction_deg (from the world x axis): the horizontal
-      current; U(0, 0.4) covers the paper's 0.22 m/s; a Gauss-Markov current keeps its type
-      and gets its mean drawn; the vertical component is kept.
-    - disturbance_scale multiplies every disturbance's constant part.
-    - randomize_seed draws a new seed per run (sensor noise, Gauss-Markov current, the
-      estimator's initial value).
-    - tie_restoring_to_mass: the nominal buoyancy takes the mass's drawn factor, so that a
-      vehicle trimmed neutral is neutral to its controller as well (docs/results.md 8).
-    """
-
-    runs: int = 100
-    uncertainty_factor: Distribution = dc.field(default_factory=lambda: Uniform(0.7, 1.3))
-    current_speed: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 0.4))
-    current_direction_deg: Distribution = dc.field(default_factory=lambda: Uniform(0.0, 360.0))
-    disturbance_scale: Distribution = dc.field(default_factory=lambda: Uniform(0.5, 1.5))
-    randomize_seed: bool = True
-    tie_restoring_to_mass: bool = True
-
-
-@dc.dataclass
-class BatchConfig:
-    """Where a sweep or Monte Carlo batch runs (the command line overrides both).
-
-    workers: local processes, 0 = one per core. scheduler: a Dask distributed scheduler
-    address ("tcp://host:8786"); empty runs on the local process pool.
-    """
-
-    workers: int = 0
-    scheduler: str = ""
 
 
 def _default_simulator():

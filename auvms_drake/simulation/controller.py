@@ -41,7 +41,7 @@ from auvms_drake.control.task_axes import task_axes
 from auvms_drake.control.trajectory import Trajectory
 from auvms_drake.control.trajectory_source import DesiredTrajectory
 from auvms_drake.errors import ScenarioError
-from auvms_drake.scenario.checks import TASK_AXIS_KEYS
+from auvms_drake.scenario.checks import TASK_AXIS_KEYS, one_per_entry
 from auvms_drake.simulation.plant_model import FLOATING, PLANAR, add_model
 
 
@@ -81,14 +81,6 @@ def _set(obj, dotted, value):
     setattr(obj, last, value)
 
 
-def _filled(values, n, key, what):
-    values = [float(x) for x in values]
-    if len(values) == 1:
-        return values * n
-    if len(values) != n:
-        raise ScenarioError(f"scenario key '{key}' = {values}: expected 1 or {n} values ({what})")
-    return values
-
 
 def sized_controller(c, axes):
     """A copy of the controller branch with every per-axis gain list one value per task axis
@@ -97,7 +89,7 @@ def sized_controller(c, axes):
     what = f"one per task axis: {', '.join(axes)}"
     for key in TASK_AXIS_KEYS:
         sub = key.split(".", 1)[1]
-        _set(c, sub, _filled(_get(c, sub), len(axes), key, what))
+        _set(c, sub, one_per_entry(_get(c, sub), len(axes), key, what))
     return c
 
 
@@ -117,7 +109,7 @@ def _posture_gains(p, base_kind, n_joints):
     """(kp, kd, ki) over the posture's held coordinates in v order: the attitude (floating:
     roll, pitch, yaw; planar: the heading, with the yaw gains), then every arm joint."""
     def fill(values, key):
-        return _filled(values, n_joints, f"controller.posture.{key}", "one per arm joint")
+        return one_per_entry(values, n_joints, f"controller.posture.{key}", "one per arm joint")
 
     if base_kind == FLOATING:
         return ([*p.attitude_kp, *fill(p.joint_kp, "joint_kp")], [*p.attitude_kd, *fill(p.joint_kd, "joint_kd")],
@@ -150,8 +142,8 @@ def _general_blocks(scenario, station, c, axes):
     if scenario.joints.friction.enabled:
         cfg = scenario.joints.friction
         joints = list(cfg.joints) or list(layout.motor_joints)
-        friction = JointFrictionModel(joints, _filled(cfg.coulomb, len(joints), "joints.friction.coulomb", "one per joint"),
-                                      _filled(cfg.viscous, len(joints), "joints.friction.viscous", "one per joint"),
+        friction = JointFrictionModel(joints, one_per_entry(cfg.coulomb, len(joints), "joints.friction.coulomb", "one per joint"),
+                                      one_per_entry(cfg.viscous, len(joints), "joints.friction.viscous", "one per joint"),
                                       cfg.smoothing_velocity)
     try:
         nominal = NominalPlant(lambda p: add_model(p, scenario.model), station.bodies, factor=c.uncertainty,

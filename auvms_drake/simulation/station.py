@@ -54,6 +54,7 @@ from auvms_drake.physics.sensors import StateSensors
 from auvms_drake.physics.spatial_forces import sum_spatial_forces
 from auvms_drake.physics.thruster_layout import Thruster, allocation_matrix, wrench_axis_indices
 from auvms_drake.physics.thrusters import Thrusters
+from auvms_drake.scenario.checks import one_per_entry
 from auvms_drake.scenario.tree import JointTorques, Wrench
 from auvms_drake.simulation.plant_model import (
     PLANAR,
@@ -91,15 +92,6 @@ def thruster_units(scenario) -> list:
     return [Thruster(u.name, u.body, np.array(u.p_BoT_B, dtype=float), np.array(u.axis_B, dtype=float),
                      u.max_forward, u.max_reverse, u.time_constant, u.moment_ratio) for u in scenario.thrusters.units]
 
-
-def _fill(values, n, key, what):
-    """n floats from a list of one (every entry) or n values; ScenarioError naming key."""
-    values = [float(x) for x in values]
-    if len(values) == 1:
-        return values * n
-    if len(values) != n:
-        raise ScenarioError(f"scenario key '{key}' = {values}: expected 1 or {n} values ({what})")
-    return values
 
 
 def _check_bodies(plant, scenario):
@@ -214,8 +206,8 @@ def add_auvms(builder, scenario, command_period: float | None = None, thruster_c
             thrusters = builder.AddNamedSystem("thrusters", Thrusters(plant, units, command=command, wrench_axes=axes, propellers=fast is None))
         except ValueError as e:
             raise ScenarioError(f"scenario key 'thrusters': {e}") from None
-        python.append(thrusters.GetSubsystemByName("thrust_allocation")) if command == "wrench" else None
         if command == "wrench":
+            python.append(thrusters.GetSubsystemByName("thrust_allocation"))
             port = thrusters.GetInputPort("wrench_B")
             if command_period is not None:
                 hold = builder.AddNamedSystem("body_wrench_hold", ZeroOrderHold(command_period, len(base.wrench_axes)))
@@ -246,7 +238,7 @@ def add_auvms(builder, scenario, command_period: float | None = None, thruster_c
     k = len(layout.motor_joints)
     if k:
         cfg = scenario.joints.motors
-        limits = _fill(cfg.max_torque, k, "joints.motors.max_torque", f"one per motor: {', '.join(layout.motor_joints)}") \
+        limits = one_per_entry(cfg.max_torque, k, "joints.motors.max_torque", f"one per motor: {', '.join(layout.motor_joints)}") \
             if cfg.max_torque else [math.inf] * k
         selection = None if layout.actuated else motor_selection(plant, layout)
         motors = builder.AddNamedSystem("joint_motors", JointMotors(limits, cfg.time_constant, command_period, selection=selection))
@@ -279,8 +271,8 @@ def add_auvms(builder, scenario, command_period: float | None = None, thruster_c
                 raise ScenarioError(f"scenario key 'joints.friction.joints[{i}]' = '{name}': the model has no joint named so")
         n = len(joints)
         try:
-            friction = JointFriction(plant, joints, _fill(friction_cfg.coulomb, n, "joints.friction.coulomb", "one per joint"),
-                                     _fill(friction_cfg.viscous, n, "joints.friction.viscous", "one per joint"),
+            friction = JointFriction(plant, joints, one_per_entry(friction_cfg.coulomb, n, "joints.friction.coulomb", "one per joint"),
+                                     one_per_entry(friction_cfg.viscous, n, "joints.friction.viscous", "one per joint"),
                                      friction_cfg.smoothing_velocity)
         except ScenarioError:
             raise  # already names its key (_fill)
@@ -351,7 +343,7 @@ def add_open_loop_commands(builder, station: Auvms, scenario) -> None:
     if "joint_torques" in station.inputs:
         names = station.layout.motor_joints
         if command.joint_torques:
-            torques = np.asarray(_fill(command.joint_torques, len(names), "open_loop.joint_torques", f"one per motor: {', '.join(names)}"))
+            torques = np.asarray(one_per_entry(command.joint_torques, len(names), "open_loop.joint_torques", f"one per motor: {', '.join(names)}"))
             if len(command.joint_torques) == 1 and len(names) > 1:
                 raise ScenarioError(f"scenario key 'open_loop.joint_torques' = {command.joint_torques}: expected {len(names)} values "
                                     f"(one per motor: {', '.join(names)})")
