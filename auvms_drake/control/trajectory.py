@@ -236,6 +236,39 @@ class _Piece:
             self.end = points[-1]
         else:
             self.end = start
+        # The paper's path is 2-D steps and arcs, evaluated at every control sample: those
+        # two get unrolled versions (same operations in the same order, so bit-identical).
+        if m == 2 and seg.kind == "step":
+            self.evaluate = self._step2
+        elif m == 2 and seg.kind == "arc":
+            self.evaluate = self._arc2
+
+    def _step2(self, t: float):
+        T = self.T
+        s = min(max(t - self.t0, 0.0), T)
+        f, df, ddf = self.law(s / T)
+        k1, k2 = df / T, ddf / (T * T)
+        (x0, y0), (dx, dy) = self.start, self.delta
+        return [x0 + f * dx, y0 + f * dy, k1 * dx, k1 * dy, k2 * dx, k2 * dy]
+
+    def _arc2(self, t: float):
+        T = self.T
+        s = min(max(t - self.t0, 0.0), T)
+        f, df, ddf = self.law(s / T)
+        sweep = self.sweep
+        ang, w, al = sweep * f, sweep * df / T, sweep * ddf / (T * T)
+        c, sn = math.cos(ang), math.sin(ang)
+        r = self.radius
+        rc, rs = r * c, r * sn
+        vt = r * w
+        at, ar = r * al, r * w * w
+        (u0, u1), (v0, v1), (a0, a1) = self.u, self.w, self.axis_point
+        # A 2-D arc has rise 0 and no normal component; "+ 0.0" keeps the general
+        # formula's floating-point sums (h N = 0.0) so both paths agree bit for bit.
+        t0, t1 = c * v0 - sn * u0, c * v1 - sn * u1
+        return [a0 + rc * u0 + rs * v0 + 0.0, a1 + rc * u1 + rs * v1 + 0.0,
+                vt * t0 + 0.0, vt * t1 + 0.0,
+                at * t0 - ar * (c * u0 + sn * v0) + 0.0, at * t1 - ar * (c * u1 + sn * v1) + 0.0]
 
     def evaluate(self, t: float):
         """[p (m), p' (m), p'' (m)] at absolute time t within this piece, plain floats."""

@@ -60,7 +60,10 @@ def build_simulation(scenario, controller: str = "none", watch=None) -> BuiltSim
     step. Nothing is added to the diagram for it (docs/visualization.md)."""
     builder = DiagramBuilder()
     closed = controller != "none"
-    period = None if not closed or holds_its_outputs(scenario, controller) else scenario.controller.period
+    # Commands are held in C++ ZeroOrderHolds unless the controller holds its own. The
+    # open-loop commands are constant, but a ConstantVectorSource is time-dependent to
+    # Drake, so without the holds the allocation would be re-evaluated at every stage.
+    period = None if closed and holds_its_outputs(scenario, controller) else scenario.controller.period
     station = add_auvms(builder, scenario, command_period=period, thruster_command="wrench" if closed else None)
     control = None
     if closed:
