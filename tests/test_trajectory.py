@@ -259,3 +259,23 @@ def test_trajectory_segments_load_from_scenario_yaml():
     np.testing.assert_allclose(traj(48.0)[0], [2.4, 2.2], atol=1e-12)
     np.testing.assert_allclose(traj(60.0)[0], [2.5, 1.5], atol=1e-12)
     _check_derivatives(traj, [3.0, 12.0, 30.0, 44.0, 55.0])
+
+
+def test_unrolled_planar_steps_and_arcs_equal_the_general_evaluation():
+    """The 2-D step and arc pieces use unrolled fast paths (the controller samples them at
+    every step); the general m-axis evaluation must give the same floats, for smooth and
+    linear laws and both turning directions."""
+    config = TrajectoryConfig(start_W=[0.3, -0.2], segments=[
+        PathSegment(kind="step", to=[1.0, 2.0], duration=4.0, time_law="quintic"),
+        PathSegment(kind="arc", center=[0.5, 0.5], angle_deg=135.0, duration=3.0, time_law="cubic"),
+        PathSegment(kind="arc", center=[-0.5, 0.0], normal=[0.0, 0.0, -1.0], angle_deg=60.0, duration=2.0, time_law="linear"),
+        PathSegment(kind="step", to=[-1.0, 0.5], duration=2.0, time_law="cubic"),
+    ])
+    traj = Trajectory(config)
+    assert all("evaluate" in vars(p) for p in traj.pieces)  # the fast paths are in use
+    times = np.linspace(-0.5, 12.0, 2501).tolist()
+    fast = np.array([traj.floats(t) for t in times])
+    for piece in traj.pieces:
+        del piece.evaluate  # back to the class's general method
+    general = np.array([traj.floats(t) for t in times])
+    np.testing.assert_array_equal(fast, general)
