@@ -164,7 +164,7 @@ def test_csv_round_trips_the_npz(shipped_run):
     # Every time series of the npz, column by column, to the CSV's 9 significant digits.
     col = 0
     for key in ("t", "q", "v", "q_measured", "v_measured", "p_WBo", "rpy_WB", "nu_B", "p_WT", "thrust",
-                "thrust_command", "saturation_scale", "joint_torque", "current", "wrench_command_B"):
+                "thrust_command", "saturation_scale", "joint_torque", "current"):
         block = data[key].reshape(len(data["t"]), -1)
         np.testing.assert_allclose(table[:, col:col + block.shape[1]], block, rtol=5e-9, atol=1e-300, err_msg=key)
         col += block.shape[1]

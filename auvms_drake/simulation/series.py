@@ -8,7 +8,7 @@ v_measured; p_WBo (m), rpy_WB (rad) and nu_B = [u, v, w, p, q, r] (m/s, rad/s, i
 vehicle; p_WT (m), the tool point in W (with a tool frame); thrust (delivered) and
 thrust_command (after the allocation and limits), N per thruster; saturation_scale (wrench
 commands); joint_torque (the motors' applied torques); current (m/s, in W);
-wrench_command_B (the held body wrench: the controller's, or the constant open-loop one). With a
+wrench_command_B (the held body wrench a controller asks for; closed loop only). With a
 controller: tau_ct, feedback (S), tau_dis_hat per task axis, held (row k + 1 holds what was
 computed at t_k and acted over [t_k, t_k+1]; row 0, as every row 0, is taken at
 initialization: the holds are latched there on the initial measurement, so it equals row 1
