@@ -2,7 +2,7 @@
 
 The machine's speed drifts by up to 1.6x between minutes (docs/performance.md), so two
 releases timed on different days, or one after the other, are not comparable. This runs
-each benchmark script of the README once per release, alternating (old, new, old, new, ...)
+each benchmark script of the README once per release, alternating (old, new, new, old, ...)
 --repeat times, each script with its own --repeat 1, and reports the best wall time of each
 release side by side, with the ratio new / old (< 1: faster now). The earlier release's own
 scripts run on its own code (a checkout of it: `git worktree add ../old <commit>`), so each
@@ -95,8 +95,12 @@ def main():
     for name in args.only.split(","):
         script, metrics, better = BENCHMARKS[name]
         values = {rel: {m: [] for m in metrics} for rel in releases}
-        for _ in range(args.repeat):
-            for rel, checkout in releases.items():  # alternating: a slow phase hits both
+        for i in range(args.repeat):
+            # Alternating, and each in turn first: a slow phase hits both, and neither always
+            # runs right after the other (in two sequences of six pairs of the closed-loop
+            # run, the release that ran second had the slower best, by 11 % and by 1 %).
+            order = list(releases.items())
+            for rel, checkout in (order if i % 2 == 0 else order[::-1]):
                 data = run_once(checkout, script)
                 for metric, path in metrics.items():
                     values[rel][metric].append(_get(data, path))

@@ -60,10 +60,9 @@ def build_simulation(scenario, controller: str = "none", watch=None) -> BuiltSim
     step. Nothing is added to the diagram for it (docs/visualization.md)."""
     builder = DiagramBuilder()
     closed = controller != "none"
-    # Commands are held in C++ ZeroOrderHolds unless the controller holds its own. The
-    # open-loop commands are constant, but a ConstantVectorSource is time-dependent to
-    # Drake, so without the holds the allocation would be re-evaluated at every stage.
-    period = None if closed and holds_its_outputs(scenario, controller) else scenario.controller.period
+    # A controller's commands are held in C++ ZeroOrderHolds unless it holds its own; the
+    # open-loop commands are constant and need no hold (simulation/constant_command.py).
+    period = None if not closed or holds_its_outputs(scenario, controller) else scenario.controller.period
     station = add_auvms(builder, scenario, command_period=period, thruster_command="wrench" if closed else None)
     control = None
     if closed:

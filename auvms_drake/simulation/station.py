@@ -56,6 +56,7 @@ from auvms_drake.physics.thruster_layout import Thruster, allocation_matrix, wre
 from auvms_drake.physics.thrusters import Thrusters
 from auvms_drake.scenario.checks import one_per_entry
 from auvms_drake.scenario.tree import JointTorques, Wrench
+from auvms_drake.simulation.constant_command import ConstantCommand
 from auvms_drake.simulation.plant_model import (
     PLANAR,
     PlantLayout,
@@ -335,10 +336,10 @@ def add_open_loop_commands(builder, station: Auvms, scenario) -> None:
         picked = w[wrench_axis_indices(base.wrench_axes)]
         if base.kind == PLANAR and np.any(np.delete(w, wrench_axis_indices(base.wrench_axes)) != 0.0):
             raise ScenarioError(f"scenario key 'open_loop.wrench_B' = {w.tolist()}: the planar base takes X, Y and N only")
-        source = builder.AddNamedSystem("thruster_command", ConstantVectorSource(picked))
+        source = builder.AddNamedSystem("thruster_command", ConstantCommand(picked))
         builder.Connect(source.get_output_port(), station.inputs["body_wrench_B"])
     elif "thrust_command" in station.inputs:
-        source = builder.AddNamedSystem("thruster_command", ConstantVectorSource(np.asarray(command.thrust, dtype=float)))
+        source = builder.AddNamedSystem("thruster_command", ConstantCommand(command.thrust))
         builder.Connect(source.get_output_port(), station.inputs["thrust_command"])
     if "joint_torques" in station.inputs:
         names = station.layout.motor_joints
@@ -354,7 +355,7 @@ def add_open_loop_commands(builder, station: Auvms, scenario) -> None:
                                    motor_selection(station.plant, station.layout))
         else:
             torques = np.zeros(len(names))  # free fall: gravity moves no joint relative to the vehicle
-        source = builder.AddNamedSystem("joint_torque_command", ConstantVectorSource(torques))
+        source = builder.AddNamedSystem("joint_torque_command", ConstantCommand(torques))
         builder.Connect(source.get_output_port(), station.inputs["joint_torques"])
     elif command.joint_torques:
         raise ScenarioError(f"scenario key 'open_loop.joint_torques' = {command.joint_torques}: the model has no motors")
