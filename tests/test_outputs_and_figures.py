@@ -316,3 +316,17 @@ def test_moving_mean_and_rate_rms_against_hand_values():
     np.testing.assert_allclose(rate_rms(t, ramp, 2.0)[5:], 3.0)
     chatter = np.where(np.arange(10) % 2 == 0, 1.0, -1.0)  # +/-1 every 0.5 s: rate 4 /s
     np.testing.assert_allclose(rate_rms(t, chatter, 2.0)[5:], 4.0)
+
+
+def test_roll_pitch_yaw_of_many_rotations_is_drakes():
+    """simulation/series.roll_pitch_yaw (vectorized, for the logged attitude) against Drake's
+    RollPitchYaw on random attitudes, pitch up to 80 degrees."""
+    from pydrake.math import RollPitchYaw
+
+    from auvms_drake.simulation.series import roll_pitch_yaw
+
+    rng = np.random.default_rng(11)
+    angles = np.column_stack([rng.uniform(-np.pi, np.pi, 200), rng.uniform(-1.4, 1.4, 200), rng.uniform(-np.pi, np.pi, 200)])
+    R = np.array([RollPitchYaw(a).ToRotationMatrix().matrix() for a in angles])
+    np.testing.assert_allclose(roll_pitch_yaw(R), [RollPitchYaw(a).vector() for a in angles], atol=1e-12)
+    np.testing.assert_allclose(roll_pitch_yaw(R), angles, atol=1e-12)

@@ -23,7 +23,6 @@ base_kind ("floating" or "planar").
 from __future__ import annotations
 
 import numpy as np
-from pydrake.math import RollPitchYaw
 
 from auvms_drake.control.posture import rotation_vector
 from auvms_drake.control.task_axes import is_rotational
@@ -76,28 +75,43 @@ def timeseries(sim) -> dict:
 
 
 def _vehicle_motion(plant, layout, q, v):
-    """p_WBo, rpy_WB, nu_B and (with a tool frame) p_WT, R_WT per sample, by Drake's kinematics."""
+    """p_WBo, rpy_WB, nu_B and (with a tool frame) p_WT, R_WT per sample, by Drake's kinematics.
+
+    One pass of Drake calls per sample (the poses and the spatial velocity), the rest in numpy
+    over all samples at once: a Python loop of small pydrake calls costs ~5 us a call, and a
+    Monte Carlo run's series were a tenth of its time (docs/performance.md)."""
     context = plant.CreateDefaultContext()
     body = plant.GetBodyByName(layout.vehicle_body)
     tool = plant.GetFrameByName(layout.tool_frame) if layout.tool_frame else None
     rows = len(q)
-    p_WBo, rpy, nu_B, p_WT = np.empty((rows, 3)), np.empty((rows, 3)), np.empty((rows, 6)), np.empty((rows, 3))
-    R_WT = np.empty((rows, 3, 3))
+    X_WB, V_WB, X_WT = np.empty((rows, 3, 4)), np.empty((rows, 6)), np.empty((rows, 3, 4))
+    state = np.hstack((q, v))
+    set_state, pose, velocity = plant.SetPositionsAndVelocities, plant.EvalBodyPoseInWorld, plant.EvalBodySpatialVelocityInWorld
     for k in range(rows):
-        plant.SetPositionsAndVelocities(context, np.concatenate((q[k], v[k])))
-        X_WB = plant.EvalBodyPoseInWorld(context, body)
-        R_BW = X_WB.rotation().inverse()
-        p_WBo[k] = X_WB.translation()
-        rpy[k] = RollPitchYaw(X_WB.rotation()).vector()
-        V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
-        nu_B[k, :3], nu_B[k, 3:] = R_BW @ V_WB.translational(), R_BW @ V_WB.rotational()
+        set_state(context, state[k])
+        X_WB[k] = pose(context, body).GetAsMatrix34()
+        V_WB[k] = velocity(context, body).get_coeffs()  # [w_WB; v_WBo], in W
         if tool is not None:
-            X_WT = tool.CalcPoseInWorld(context).GetAsMatrix34()
-            p_WT[k], R_WT[k] = X_WT[:, 3], X_WT[:, :3]
-    out = {"p_WBo": p_WBo, "rpy_WB": rpy, "nu_B": nu_B}
+            X_WT[k] = tool.CalcPoseInWorld(context).GetAsMatrix34()
+    R_WB = X_WB[:, :, :3]
+    nu_B = np.empty((rows, 6))
+    nu_B[:, :3] = np.einsum("nji,nj->ni", R_WB, V_WB[:, 3:])  # R_BW v_WBo
+    nu_B[:, 3:] = np.einsum("nji,nj->ni", R_WB, V_WB[:, :3])  # R_BW w_WB
+    out = {"p_WBo": X_WB[:, :, 3].copy(), "rpy_WB": roll_pitch_yaw(R_WB), "nu_B": nu_B}
     if tool is not None:
-        out["p_WT"], out["R_WT"] = p_WT, R_WT
+        out["p_WT"], out["R_WT"] = X_WT[:, :, 3].copy(), X_WT[:, :, :3]
     return out
+
+
+def roll_pitch_yaw(R) -> np.ndarray:
+    """[roll, pitch, yaw] of rotation matrices R (N x 3 x 3, R = Rz(yaw) Ry(pitch) Rx(roll)), all
+    at once: the usual extraction, which gives Drake's RollPitchYaw(R) to ~1e-16 away from
+    pitch = +/-90 deg (tests/test_outputs_and_figures.py), where a vehicle does not go."""
+    R = np.asarray(R, dtype=float)
+    roll = np.arctan2(R[:, 2, 1], R[:, 2, 2])
+    pitch = np.arctan2(-R[:, 2, 0], np.hypot(R[:, 0, 0], R[:, 1, 0]))
+    yaw = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+    return np.column_stack([roll, pitch, yaw])
 
 
 # ---------------------------------------------------------------- CSV columns
