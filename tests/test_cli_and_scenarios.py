@@ -295,3 +295,19 @@ def test_live_meshcat_prints_a_localhost_url(tmp_path):
     url = [line for line in result.stdout.splitlines() if line.startswith("Meshcat: ")]
     assert url and url[0].startswith("Meshcat: http://localhost:")
     assert (tmp_path / "live" / "timeseries.npz").is_file()
+
+
+@pytest.mark.parametrize("name", ["paper", "bluerov2_heavy_alpha", "bluerov2_pose", "gauss_markov"])
+def test_a_batch_runs_scenario_is_read_the_same_in_one_typed_parse(name):
+    """scenario_from_yaml(dumped=True), a batch's fast read of dump_scenario's text, gives the
+    scenario the checked path gives (compared by their dumps), on Monte Carlo draws; a text it
+    cannot read still gets the checked path's one-line message naming the key."""
+    from auvms_drake.studies.montecarlo import montecarlo_specs
+
+    for spec in montecarlo_specs(load_scenario(name), ["proposed"], runs=2):
+        checked = scenario_from_yaml(spec.scenario_yaml)
+        fast = scenario_from_yaml(spec.scenario_yaml, dumped=True)
+        assert dump_scenario(fast) == dump_scenario(checked) == spec.scenario_yaml
+    broken = dump_scenario(load_scenario(name)).replace("duration:", "duraton:", 1)
+    with pytest.raises(ScenarioError, match="duraton.*did you mean 'duration'"):
+        scenario_from_yaml(broken, dumped=True)

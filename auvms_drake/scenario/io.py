@@ -14,7 +14,6 @@ dump (scenario.yaml in every output) reloads anywhere.
 
 from __future__ import annotations
 
-import copy
 import difflib
 import pathlib
 import typing
@@ -241,10 +240,8 @@ def _load(data, defaults, source: str, folder: pathlib.Path | None, chain=()):
     elif defaults is None:
         defaults = Scenario()
     _resolve_model_paths(data, folder)
-    as_given = copy.deepcopy(data)
     check_keys_and_types(Scenario, data)  # broadcasts scalars given to lists, in place
     text = yaml_dump(data) if data else "{}"  # union tags survive as _tag (yaml_load_data / yaml_dump)
-    del as_given
     try:
         scenario = yaml_load_typed(schema=Scenario, data=text, defaults=defaults)
     except Exception as e:
@@ -271,8 +268,21 @@ def load_scenario(name_or_path: str) -> Scenario:
     return scenario
 
 
-def scenario_from_yaml(text: str, source: str = "scenario") -> Scenario:
-    """A scenario from YAML text (as written by dump_scenario), validated."""
+def scenario_from_yaml(text: str, source: str = "scenario", dumped: bool = False) -> Scenario:
+    """A scenario from YAML text, validated.
+
+    dumped: the text is dump_scenario's (every key, canonical; a batch's run specs): it is
+    read in one typed parse. A batch reads one per run, and the checked path (parse, check,
+    dump, typed parse) cost a 60 s Monte Carlo run ~3 % of its time. Text the typed parse
+    refuses takes the checked path, which names the key that is wrong."""
+    if dumped:
+        try:
+            scenario = yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+        except Exception:  # noqa: BLE001 -- the checked path below gives the one-line message
+            scenario = None
+        if scenario is not None and not scenario.extends:
+            validate(scenario)
+            return scenario
     scenario = _load(_parse(text, source), None, source, None)
     validate(scenario)
     return scenario

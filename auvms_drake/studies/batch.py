@@ -90,7 +90,7 @@ def run_one(spec: RunSpec) -> dict:
     record = {"run_id": spec.run_id, "controller": spec.controller, "labels": spec.labels}
     start = time.perf_counter()
     try:
-        scenario = scenario_from_yaml(spec.scenario_yaml)
+        scenario = scenario_from_yaml(spec.scenario_yaml, dumped=True)  # RunSpec holds dump_scenario's text
         record["seed"] = scenario.seed
         _, series, metrics = simulate_run(scenario, spec.controller)
         summary = {k: metrics[k] for k in ("wall_time_s", "max_abs_thrust", "saturated_fraction")}
