@@ -87,3 +87,15 @@ def test_specs_do_not_depend_on_the_batch_size_however_it_is_given():
     short = montecarlo_specs(s, ["proposed", "l-pid"], runs=2)
     longer = montecarlo_specs(apply_overrides(s, ["montecarlo.runs=7"]), ["proposed", "l-pid"])
     assert len(longer) == 14 and longer[:4] == short
+
+
+def test_resume_with_another_duration_names_the_key_that_differs(tmp_path, capsys, budget):
+    out = tmp_path / "mc"
+    assert main([*BASE, "--runs", "1", "--controllers", "l-pid", "--out", str(out)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    capsys.readouterr()
+    longer = [a if a != "0.5" else "0.6" for a in BASE]
+    assert main([*longer, "--runs", "1", "--controllers", "l-pid", "--resume", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "duration: 0.5 -> 0.6" in err[0], err
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before

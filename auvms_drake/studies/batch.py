@@ -267,7 +267,24 @@ def read_manifest(out) -> dict | None:
     return manifest
 
 
-def _check_folder(out: pathlib.Path, manifest: dict, resume: bool) -> dict[str, dict]:
+def scenario_differences(old_yaml: str, new_yaml: str, limit: int = 3) -> str:
+    """'duration: 180 -> 60, controller.Kc: ...' for the first `limit` scenario keys whose
+    values differ between two dumped scenarios ('' when every value is the same)."""
+    from auvms_drake.scenario import scenario_from_yaml
+    from auvms_drake.schema import leaves
+
+    try:
+        old = dict(leaves(scenario_from_yaml(old_yaml, "the batch's scenario.yaml")))
+        new = dict(leaves(scenario_from_yaml(new_yaml, "this command's scenario")))
+    except Exception:  # noqa: BLE001 -- a file of another version: no key to name
+        return ""
+    changed = [f"{key}: {old.get(key, '(none)')!s} -> {new.get(key, '(none)')!s}"
+               for key in list(old) + [k for k in new if k not in old] if old.get(key) != new.get(key)]
+    more = f" and {len(changed) - limit} more" if len(changed) > limit else ""
+    return ", ".join(changed[:limit]) + more
+
+
+def _check_folder(out: pathlib.Path, manifest: dict, resume: bool, scenario_yaml: str | None = None) -> dict[str, dict]:
     """The records already in `out`. Resuming needs every run of the batch there to be in
     this command, unchanged; runs that are new (more draws, another controller) extend it."""
     existing = read_results(out / RESULTS)
@@ -284,9 +301,23 @@ def _check_folder(out: pathlib.Path, manifest: dict, resume: bool) -> dict[str, 
                 raise BatchError(f"--resume: run '{entry.get('run_id')}' of the batch in {out} is not in this command "
                                  "(a batch is resumed or extended, never shrunk: give at least its runs, e.g. the same --runs and --controllers)")
             if mine != entry:
-                raise BatchError(f"--resume: run '{entry['run_id']}' differs from the batch in {out} "
-                                 "(same command, scenario and auvms-drake version needed; --summarize rebuilds the summary alone)")
+                raise BatchError(f"--resume: run '{entry['run_id']}' differs from the batch in {out}: "
+                                 f"{_what_differs(out, entry, mine, scenario_yaml)} (same command, scenario and auvms-drake "
+                                 "version needed; --summarize rebuilds the summary alone)")
     return existing
+
+
+def _what_differs(out: pathlib.Path, old: dict, new: dict, scenario_yaml: str | None) -> str:
+    """The keys that make a run of this command differ from the one recorded."""
+    keys = [k for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k) and k != "scenario_sha"]
+    parts = [f"{k}: {old.get(k)!r} -> {new.get(k)!r}" for k in keys]
+    if old.get("scenario_sha") != new.get("scenario_sha"):
+        recorded = out / SCENARIO
+        named = ""
+        if scenario_yaml is not None and recorded.is_file():
+            named = scenario_differences(recorded.read_text(errors="replace"), scenario_yaml)
+        parts.append(f"scenario {named}" if named else "its scenario (the draw or the version of the scenario file)")
+    return "; ".join(parts)
 
 
 def execute(specs, out, kind: str, workers: int = 0, scheduler=None, resume: bool = False,
@@ -299,7 +330,7 @@ def execute(specs, out, kind: str, workers: int = 0, scheduler=None, resume: boo
     out = pathlib.Path(out)
     check_batch_folder(out, kind, legacy_manifest=MANIFEST)  # a folder of the user's is refused
     manifest = {"kind": kind, "runs": [s.manifest_entry() for s in specs]}
-    existing = _check_folder(out, manifest, resume)
+    existing = _check_folder(out, manifest, resume, scenario_yaml)
     open_batch_folder(out, kind, legacy_manifest=MANIFEST)
     write_atomically(out / MANIFEST, lambda f: f.write(json.dumps(manifest, indent=1, sort_keys=True) + "\n"))
     if scenario_yaml is not None:
