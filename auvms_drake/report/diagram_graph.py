@@ -157,20 +157,35 @@ def overview_dot(diagram) -> str:
         src, dst = nodes[id(s)], nodes[id(t)]
         out_name = s.get_output_port(so).get_name()
         in_name = t.get_input_port(ti).get_name()
-        # The controller sits above the plant, as in Fig. 6: edges between the two clusters
-        # do not rank one after the other. Measurements and the plant's state fed back
-        # (to the sensors, thrusters, friction and water) are drawn dashed, the loop's
-        # return path.
+        # Left to right as in Fig. 6: the controller, its commands (red), the AUVMS in water.
+        # Measurements and the plant's state fed back (to the sensors, thrusters, friction
+        # and water) are drawn dashed, the loop's return path, and do not rank.
         crossing = src.cluster != dst.cluster
         back = (src.cluster == "plant" and dst.cluster == "controller") or out_name == "state"
         style = ""
         if back:
             style = ', constraint=false, color="#1f77b4", style=dashed'
-        elif crossing:
-            style = ', constraint=false, color="#b2182b", penwidth=1.5'
-        lines.append(f'{ids[id(s)]}:"y_{out_name}":e -> {ids[id(t)]}:"u_{in_name}":w [tooltip="{out_name} -> {in_name}"{style}];')
+        elif crossing:  # ranked: the plant's blocks come after the controller's, as in Fig. 6
+            style = ', color="#b2182b", penwidth=1.5'
+        # A return edge leaves and enters its ports on whichever side is nearer (no compass
+        # point): pinned to the east and west sides it would loop around the whole figure.
+        tail, head = (f'"y_{out_name}"', f'"u_{in_name}"') if back else (f'"y_{out_name}":e', f'"u_{in_name}":w')
+        lines.append(f'{ids[id(s)]}:{tail} -> {ids[id(t)]}:{head} [tooltip="{out_name} -> {in_name}"{style}];')
+    lines.append(_LEGEND)
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+# The overview's key to its edge styles, a node of its own below the clusters.
+_LEGEND = (
+    'legend [label=<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="0" CELLPADDING="3" COLOR="#888888">'
+    '<TR><TD COLSPAN="2"><B>edges</B></TD></TR>'
+    '<TR><TD><FONT COLOR="#444444">&#9472;&#9472;&#9472;</FONT></TD><TD ALIGN="LEFT">a signal within the controller or within the AUVMS</TD></TR>'
+    '<TR><TD><FONT COLOR="#b2182b"><B>&#9473;&#9473;&#9473;</B></FONT></TD><TD ALIGN="LEFT">a command, controller to AUVMS</TD></TR>'
+    '<TR><TD><FONT COLOR="#1f77b4">- - -</FONT></TD><TD ALIGN="LEFT">fed back: measurements to the controller, the state to the effects</TD></TR>'
+    '<TR><TD COLSPAN="2" ALIGN="LEFT"><FONT POINT-SIZE="9">blocks: green, the AUVMS in water; blue, the controller</FONT></TD></TR>'
+    '</TABLE>>];'
+)
 
 
 # Drake's graph names each system by its process-wide system id (digraph _N, clusterNdiagram,
@@ -199,15 +214,95 @@ def full_dot(diagram) -> str:
     return _reproducible(diagram.GetGraphvizString(max_depth=2, options={"plant/split": "I/O"}))
 
 
+def _stacked_label(name, kind, inputs, outputs, fill) -> str:
+    """A block for a top-to-bottom graph: its wired inputs along the top, its name, its
+    wired outputs along the bottom (the edges enter from above and leave below)."""
+    def row(ports, prefix):
+        if not ports:
+            return ""
+        cells = "".join(f'<TD PORT="{prefix}_{html.escape(p)}">{html.escape(p)}</TD>' for p in ports)
+        return f'<TR><TD><TABLE BORDER="0" CELLBORDER="0" CELLSPACING="3" CELLPADDING="1"><TR>{cells}</TR></TABLE></TD></TR>'
+
+    title = f"<B>{html.escape(name)}</B><BR/><FONT POINT-SIZE='9'>{html.escape(kind)}</FONT>"
+    return ('<<TABLE BORDER="1" CELLBORDER="0" CELLSPACING="0" CELLPADDING="2">' + row(inputs, "u")
+            + f'<TR><TD BGCOLOR="{fill}">{title}</TD></TR>' + row(outputs, "y") + "</TABLE>>")
+
+
 def controller_dot(controller_diagram) -> str:
-    """Drake's graph of the controller sub-diagram alone."""
-    return _reproducible(controller_diagram.GetGraphvizString(max_depth=1))
+    """The controller sub-diagram on its own, top to bottom: its inputs (the measurements)
+    above, each block with the ports that are wired, its outputs (the commands and the
+    diagnostics) below. Drake's own graph of it is one row of blocks, about 5:1 wide; this
+    one is closer to square, readable at normal zoom."""
+    nodes, edges = flatten(controller_diagram, expand=lambda d: False)
+    order = sorted(nodes, key=lambda k: nodes[k].path)
+    ids = {k: f"n{i}" for i, k in enumerate(order)}
+    used_in, used_out = {}, {}
+    for s, so, t, ti in edges:
+        used_out.setdefault(id(s), []).append(s.get_output_port(so).get_name())
+        used_in.setdefault(id(t), []).append(t.get_input_port(ti).get_name())
+    inputs = [controller_diagram.get_input_port(i).get_name() for i in range(controller_diagram.num_input_ports())]
+    outputs = [controller_diagram.get_output_port(i).get_name() for i in range(controller_diagram.num_output_ports())]
+    for i in range(len(inputs)):  # ports fed from outside count as wired
+        for system, index in controller_diagram.GetInputPortLocators(InputPortIndex(i)):
+            used_in.setdefault(id(system), []).append(system.get_input_port(int(index)).get_name())
+    for i in range(len(outputs)):
+        system, index = controller_diagram.get_output_port_locator(OutputPortIndex(i))
+        used_out.setdefault(id(system), []).append(system.get_output_port(int(index)).get_name())
+    lines = [
+        f"digraph {re.sub(r'[^A-Za-z0-9_]', '_', controller_diagram.get_name())} {{",
+        "rankdir=TB; nodesep=0.3; ranksep=0.45;",
+        'node [shape=plaintext, fontname="Helvetica", fontsize=11];',
+        'edge [fontname="Helvetica", fontsize=9, color="#444444"];',
+        f'label="{html.escape(controller_diagram.get_name())}: the controller sub-diagram (every block sampled at the '
+        'control period)"; labelloc=t; fontname="Helvetica";',
+        "inputs [label=" + _stacked_label("inputs", "the measured state", [], inputs, "#eeeeee") + "];",
+        "outputs [label=" + _stacked_label("outputs", "to the AUVMS and the logs", outputs, [], "#eeeeee") + "];",
+        "{ rank=source; inputs; }", "{ rank=sink; outputs; }",
+    ]
+    for k in order:
+        system = nodes[k].system
+        lines.append(f"{ids[k]} [label=" + _stacked_label(system.get_name(), type(system).__name__,
+                                                          list(dict.fromkeys(used_in.get(k, []))),
+                                                          list(dict.fromkeys(used_out.get(k, []))), "#dbe9f6") + "];")
+    edge_lines = []
+    for i, name in enumerate(inputs):
+        for system, index in controller_diagram.GetInputPortLocators(InputPortIndex(i)):
+            edge_lines.append(f'inputs:"y_{name}":s -> {ids[id(system)]}:"u_{system.get_input_port(int(index)).get_name()}":n '
+                              '[color="#1f77b4"];')
+    for i, name in enumerate(outputs):
+        system, index = controller_diagram.get_output_port_locator(OutputPortIndex(i))
+        edge_lines.append(f'{ids[id(system)]}:"y_{system.get_output_port(int(index)).get_name()}":s -> outputs:"u_{name}":n '
+                          '[color="#b2182b"];')
+    for s, so, t, ti in edges:
+        edge_lines.append(f'{ids[id(s)]}:"y_{s.get_output_port(so).get_name()}":s -> '
+                          f'{ids[id(t)]}:"u_{t.get_input_port(ti).get_name()}":n;')
+    # The connection map is unordered: sorted, the same diagram gives the same text.
+    lines += sorted(edge_lines)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
 
 
-def render_graphs(diagram, directory, controller_diagram=None) -> tuple[list[pathlib.Path], bool]:
+class GraphRendering:
+    """Graphviz rendering the SVGs in the background; wait() gives (files written, whether the
+    SVGs could be made) once every `dot` has finished."""
+
+    def __init__(self, written, processes, has_dot):
+        self.written, self.processes, self.has_dot = written, processes, has_dot
+
+    def wait(self) -> tuple[list[pathlib.Path], bool]:
+        for svg, process in self.processes:
+            _, err = process.communicate()
+            if process.returncode != 0:
+                raise subprocess.CalledProcessError(process.returncode, process.args, stderr=err)
+            self.written.append(svg)
+        self.processes = []
+        return self.written, self.has_dot
+
+
+def start_graphs(diagram, directory, controller_diagram=None) -> GraphRendering:
     """Writes diagram.dot (full), overview.dot and, for a controller made of blocks,
-    controller.dot into `directory`, each with an SVG beside it when Graphviz's `dot` is
-    installed. Returns (files written, whether the SVGs could be made)."""
+    controller.dot into `directory`, and starts Graphviz's `dot` on each (when installed) for
+    an SVG beside it, without waiting for it."""
     directory = pathlib.Path(directory)
     texts = {"diagram": full_dot(diagram), "overview": overview_dot(diagram)}
     if controller_diagram is not None and _is_diagram(controller_diagram):
@@ -218,12 +313,18 @@ def render_graphs(diagram, directory, controller_diagram=None) -> tuple[list[pat
         path.write_text(text)
         written.append(path)
     has_dot = shutil.which("dot") is not None
+    processes = []
     if has_dot:
         for name in texts:
             svg = directory / f"{name}.svg"
-            subprocess.run(["dot", "-Tsvg", str(directory / f"{name}.dot"), "-o", str(svg)], check=True, capture_output=True)
-            written.append(svg)
-    return written, has_dot
+            processes.append((svg, subprocess.Popen(["dot", "-Tsvg", str(directory / f"{name}.dot"), "-o", str(svg)],
+                                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE)))
+    return GraphRendering(written, processes, has_dot)
 
 
-__all__ = ["GRAPHVIZ_HINT", "flatten", "overview_graph", "overview_dot", "full_dot", "controller_dot", "render_graphs"]
+def render_graphs(diagram, directory, controller_diagram=None) -> tuple[list[pathlib.Path], bool]:
+    """start_graphs, waited for: (files written, whether the SVGs could be made)."""
+    return start_graphs(diagram, directory, controller_diagram).wait()
+
+
+__all__ = ["GRAPHVIZ_HINT", "flatten", "overview_graph", "overview_dot", "full_dot", "controller_dot", "render_graphs", "start_graphs", "GraphRendering"]
