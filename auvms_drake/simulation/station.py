@@ -66,6 +66,7 @@ from auvms_drake.simulation.plant_model import (
     plant_layout,
 )
 from auvms_drake.simulation.water_bodies import scenario_water_bodies
+from auvms_drake.water.builder import note_ignored_joint_limits
 
 
 @dc.dataclass
@@ -176,6 +177,7 @@ def add_auvms(builder, scenario, command_period: float | None = None, thruster_c
     add_model(plant, scenario.model)
     plant.Finalize()
     plant.set_name("plant")
+    note_ignored_joint_limits(plant)  # the fast path does not go through add_water
     layout = plant_layout(plant, scenario)
     q0, v0 = initial_state(plant, layout, scenario)
     _check_bodies(plant, scenario)

@@ -16,6 +16,8 @@ from auvms_drake.water.body import DragElement, HydroBody
 _DRAKE = {
     "add_water": "auvms_drake.water.builder",
     "Water": "auvms_drake.water.builder",
+    "note_ignored_joint_limits": "auvms_drake.water.builder",
+    "joint_torques": "auvms_drake.water.builder",
     "Buoyancy": "auvms_drake.water.buoyancy",
     "Drag": "auvms_drake.water.drag",
     "AddedMass": "auvms_drake.water.added_mass",

@@ -23,6 +23,7 @@ Jacobians, faster); docs/hydrodynamics.md has the example and the measured costs
 from __future__ import annotations
 
 import dataclasses as dc
+import logging
 
 import numpy as np
 from pydrake.systems.primitives import Adder, ConstantVectorSource
@@ -35,6 +36,49 @@ from auvms_drake.water.fused import WaterFused
 from auvms_drake.water.kinematics import BodyKinematics, resolve_bodies, water_body_order
 from auvms_drake.water.shapes import WATER_DENSITY
 from auvms_drake.water.stacked import StackedDrag
+
+
+_LOG = logging.getLogger("auvms_drake")
+UNLIMITED = 1e10  # a joint limit this large (URDF files write 1e30 or 1e16 for "none") is none
+_SAID = set()
+
+
+def note_ignored_joint_limits(plant) -> list[str]:
+    """Says once per process, in one line (logger 'auvms_drake', to stderr by default), which
+    joints of `plant` carry position limits: a continuous MultibodyPlant does not enforce a
+    URDF's or SDF's joint limits (only a discrete plant does), so a joint may pass them
+    (docs/modeling.md). Returns those joints' names."""
+    limited = []
+    for index in plant.GetJointIndices():
+        joint = plant.get_joint(index)
+        if joint.num_positions() == 0:
+            continue
+        bounds = np.concatenate([joint.position_lower_limits(), joint.position_upper_limits()])
+        if any(abs(x) < UNLIMITED for x in bounds):
+            limited.append(joint.name())
+    if limited and plant.time_step() == 0 and tuple(limited) not in _SAID:
+        _SAID.add(tuple(limited))
+        _LOG.warning("auvms_drake: the continuous plant does not enforce the position limits of joints %s; "
+                     "they may be passed (docs/modeling.md, 'Joint limits')", ", ".join(limited))
+    return limited
+
+
+def joint_torques(plant, torques: dict) -> np.ndarray:
+    """The generalized force (nv) that applies `torques` {joint name: N m, or N on a prismatic
+    joint} to a plant's one-degree-of-freedom joints, for add_water's
+    applied_generalized_force (e.g. through a ConstantVectorSource). A URDF without
+    <transmission> elements gives the plant no actuators, so its actuation port is empty:
+    joint torques go in as generalized forces, as here (docs/modeling.md, 'Joint torques')."""
+    tau = np.zeros(plant.num_velocities())
+    for name, value in torques.items():
+        if not plant.HasJointNamed(name):
+            known = ", ".join(plant.get_joint(i).name() for i in plant.GetJointIndices() if plant.get_joint(i).num_velocities() == 1)
+            raise ValueError(f"joint_torques: no joint '{name}' in the plant (one-degree-of-freedom joints: {known})")
+        joint = plant.GetJointByName(name)
+        if joint.num_velocities() != 1:
+            raise ValueError(f"joint_torques: joint '{name}' has {joint.num_velocities()} degrees of freedom, not 1")
+        tau[joint.velocity_start()] += float(value)
+    return tau
 
 
 @dc.dataclass
@@ -90,6 +134,7 @@ def add_water(builder, plant, bodies: list[HydroBody], *, rho=WATER_DENSITY, cur
     for b in bodies:
         if not isinstance(b, HydroBody):
             raise ValueError(f"bodies must be HydroBody, got {type(b).__name__}")
+    note_ignored_joint_limits(plant)
     nv = plant.num_velocities()
     state = plant.get_state_output_port()
     current, current_source = _source(builder, current_W, f"{name}_current_W")
