@@ -61,6 +61,7 @@ def cmd_run(args) -> int:
     import time
 
     from auvms_drake.report.diagram_graph import GRAPHVIZ_HINT
+    from auvms_drake.report.figure_workers import FigureWorkers
     from auvms_drake.report.outputs import atomic_directory, check_replaceable
     from auvms_drake.report.recording import LiveView, record_replay, start_meshcat
     from auvms_drake.report.run_report import write_run
@@ -77,13 +78,15 @@ def cmd_run(args) -> int:
         live = LiveView(start_meshcat(live=True), scenario, args.controller)
         pace = f"at {rate:g}x real time" if rate > 0 else "as fast as it can"
         print(f"Meshcat: {live.meshcat.web_url()} (open it in a browser; the run goes {pace})", flush=True)
-    try:
-        sim, series, metrics = simulate_run(scenario, args.controller, live=live, realtime_rate=rate)
-    except KeyboardInterrupt:
-        print("auvms: interrupted; nothing written", file=sys.stderr)
-        return 130
-    with atomic_directory(args.out, kind="run") as tmp:
-        has_dot = write_run(tmp, sim, series, metrics, record=record, live=live)
+    # Started now, the figure workers import matplotlib while the run uses one core.
+    with FigureWorkers() as workers:
+        try:
+            sim, series, metrics = simulate_run(scenario, args.controller, live=live, realtime_rate=rate)
+        except KeyboardInterrupt:
+            print("auvms: interrupted; nothing written", file=sys.stderr)
+            return 130
+        with atomic_directory(args.out, kind="run") as tmp:
+            has_dot = write_run(tmp, sim, series, metrics, record=record, live=live, workers=workers)
     wall = metrics["wall_time_s"]
     total = time.perf_counter() - start
     print(

@@ -308,6 +308,45 @@ def test_path_deviation_in_3d_is_the_distance_to_the_path():
         np.testing.assert_allclose(along, s * np.linalg.norm(direction), atol=1e-9)
 
 
+def _nearest_segment_by_brute_force(desired, actual, window):
+    """Every segment within +/- window samples, tried one by one (the definition)."""
+    n = len(desired)
+    deviation, along = np.empty(n), np.empty(n)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(desired, axis=0), axis=1))])
+    for i in range(n):
+        best = (math.inf, 0, 0.0)
+        for j in range(max(i - window, 0), min(i + window - 1, n - 2) + 1):
+            a, seg = desired[j], desired[j + 1] - desired[j]
+            length2 = float(seg @ seg)
+            s = min(max(float((actual[i] - a) @ seg) / length2, 0.0), 1.0) if length2 > 0 else 0.0
+            d2 = float(np.sum((actual[i] - a - s * seg) ** 2))
+            if d2 < best[0]:
+                best = (d2, j, s)
+        d2, j, s = best
+        seg, d = desired[j + 1] - desired[j], actual[i] - desired[j]
+        sign = np.sign(seg[0] * d[1] - seg[1] * d[0]) if desired.shape[1] == 2 else 1.0
+        deviation[i], along[i] = sign * math.sqrt(d2), arc[j] + s * math.sqrt(float(seg @ seg))
+    return deviation, along
+
+
+@pytest.mark.parametrize("dims", [2, 3])
+def test_path_deviation_finds_the_nearest_segment_near_corners_and_holds(dims):
+    """The search that skips far blocks of segments finds what trying every segment finds: on a
+    path with sharp corners (where the nearest segment jumps from one leg to the next), holds
+    (repeated points) and a sample that strays far off it."""
+    rng = np.random.default_rng(3)
+    legs = [np.linspace(0, 1, 40), np.ones(25), np.linspace(1, -0.5, 30), np.linspace(-0.5, 0.2, 35)]
+    x = np.concatenate(legs)
+    y = np.concatenate([np.zeros(40), np.zeros(25), np.linspace(0, 0.3, 30), np.linspace(0.3, 1.0, 35)])
+    desired = np.column_stack([x, y] + ([0.5 * y] if dims == 3 else []))
+    actual = desired + rng.normal(scale=0.02, size=desired.shape)
+    actual[70] += 0.4
+    expected = _nearest_segment_by_brute_force(desired, actual, window=12)
+    deviation, along = path_deviation(desired, actual, window=12)
+    np.testing.assert_allclose(deviation, expected[0], atol=1e-12)
+    np.testing.assert_allclose(along, expected[1], atol=1e-12)
+
+
 def test_moving_mean_and_rate_rms_against_hand_values():
     t = np.arange(0, 5, 0.5)  # 2 s window: 4 samples once full
     x = np.arange(10.0)

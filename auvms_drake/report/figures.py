@@ -40,40 +40,84 @@ def _tool_path(series):
     return None
 
 
-def run_figures(series, directory, label: str, title: str, scenario=None) -> list[pathlib.Path]:
-    """Every figure of one run (module docstring) into `directory`; returns the paths.
-    label: the controller (colour, legend); title: what the figures' titles name."""
+# Each figure of one run: (file, what it needs in the series, how it is drawn from (series,
+# label, title, torque limits)). Module-level functions, so that a worker process can draw them.
+def _pose(s, label, title, limits):
+    return pose_figure(s, title)
+
+
+def _body_velocity(s, label, title, limits):
+    return body_velocity_figure(s, title)
+
+
+def _actuators(s, label, title, limits):
+    return actuators_figure({label: s}, f"{title}: thrusts and joint torques", limits)
+
+
+def _path(s, label, title, limits):
+    desired, actual = _tool_path(s)
+    return path_figure(s["t"], desired, {label: actual}, f"{title}: tool path (cf. the paper's Fig. 13)",
+                       vehicle=s["p_WBo"][:, :desired.shape[1]])
+
+
+def _joints(s, label, title, limits):
+    return joints_figure(s, title)
+
+
+def _control_input(s, label, title, limits):
+    return control_input_figure({label: s}, f"{title}: control input and its smoothness (cf. the paper's Fig. 8)")
+
+
+def _error_norm(s, label, title, limits):
+    return error_norm_figure({label: s}, f"{title}: norm of the task-space error (cf. the paper's Fig. 9)")
+
+
+def _axis_error(s, label, title, limits):
+    return axis_error_figure({label: s}, f"{title}: task-space error per axis")
+
+
+def _task_space(s, label, title, limits):
+    return task_space_figure(s, label, f"{title}: task-space coordinates and errors (cf. the paper's Fig. 12)")
+
+
+def _estimator(s, label, title, limits):
+    return estimator_figure(s, label, f"{title}: disturbance estimate against the true lumped disturbance")
+
+
+RUN_FIGURES = (
+    ("fig_vehicle_pose.png", lambda s: True, _pose),
+    ("fig_body_velocity.png", lambda s: True, _body_velocity),
+    ("fig_actuators.png", lambda s: "thrust" in s or "joint_torque" in s, _actuators),
+    ("fig_path.png", lambda s: _tool_path(s) is not None, _path),
+    ("fig_joints.png", lambda s: len(s.get("joint_q_names", [])) > 0, _joints),
+    ("fig_control_input.png", lambda s: "ee_desired" in s, _control_input),
+    ("fig_error_norm.png", lambda s: "ee_desired" in s, _error_norm),
+    ("fig_axis_error.png", lambda s: "ee_desired" in s, _axis_error),
+    ("fig_task_space.png", lambda s: "ee_desired" in s, _task_space),
+    ("fig_estimator.png", lambda s: "ee_desired" in s and "tau_dis" in s, _estimator),
+)
+_DRAW = {name: draw for name, _, draw in RUN_FIGURES}
+
+
+def run_figure_names(series) -> list[str]:
+    """The files of the figures one run gets (module docstring), in the order they are drawn."""
+    return [name for name, applies, _ in RUN_FIGURES if applies(series)]
+
+
+def draw_run_figures(series, names, directory, label: str, title: str, limits=None) -> list[pathlib.Path]:
+    """Draws and saves the named figures of one run into `directory` (in this process)."""
     d = pathlib.Path(directory)
-    limits = torque_limits(scenario)
-    written = [
-        save_figure(pose_figure(series, title), d / "fig_vehicle_pose.png"),
-        save_figure(body_velocity_figure(series, title), d / "fig_body_velocity.png"),
-    ]
-    if "thrust" in series or "joint_torque" in series:
-        written.append(save_figure(actuators_figure({label: series}, f"{title}: thrusts and joint torques", limits),
-                                   d / "fig_actuators.png"))
-    path = _tool_path(series)
-    if path is not None:
-        desired, actual = path
-        written.append(save_figure(path_figure(series["t"], desired, {label: actual}, f"{title}: tool path (cf. the paper's Fig. 13)",
-                                               vehicle=series["p_WBo"][:, :desired.shape[1]]), d / "fig_path.png"))
-    if len(series.get("joint_q_names", [])):
-        written.append(save_figure(joints_figure(series, title), d / "fig_joints.png"))
-    if "ee_desired" in series:
-        runs = {label: series}
-        written += [
-            save_figure(control_input_figure(runs, f"{title}: control input and its smoothness (cf. the paper's Fig. 8)"),
-                        d / "fig_control_input.png"),
-            save_figure(error_norm_figure(runs, f"{title}: norm of the task-space error (cf. the paper's Fig. 9)"),
-                        d / "fig_error_norm.png"),
-            save_figure(axis_error_figure(runs, f"{title}: task-space error per axis"), d / "fig_axis_error.png"),
-            save_figure(task_space_figure(series, label, f"{title}: task-space coordinates and errors (cf. the paper's Fig. 12)"),
-                        d / "fig_task_space.png"),
-        ]
-        if "tau_dis" in series:
-            written.append(save_figure(estimator_figure(series, label, f"{title}: disturbance estimate against the true lumped disturbance"),
-                                       d / "fig_estimator.png"))
-    return written
+    return [save_figure(_DRAW[name](series, label, title, limits), d / name) for name in names]
+
+
+def run_figures(series, directory, label: str, title: str, scenario=None, workers=None) -> list[pathlib.Path]:
+    """Every figure of one run (module docstring) into `directory`; returns the paths.
+    label: the controller (colour, legend); title: what the figures' titles name; workers: a
+    report/figure_workers.FigureWorkers to draw them in (None: here, one after the other)."""
+    names = run_figure_names(series)
+    if workers is not None:
+        return workers.draw(series, names, directory, label, title, torque_limits(scenario)).result()
+    return draw_run_figures(series, names, directory, label, title, torque_limits(scenario))
 
 
 def overlay_figures(runs: dict, directory, title: str, scenario=None) -> list[pathlib.Path]:
@@ -97,4 +141,4 @@ def overlay_figures(runs: dict, directory, title: str, scenario=None) -> list[pa
     return written
 
 
-__all__ = ["run_figures", "overlay_figures"]
+__all__ = ["run_figures", "overlay_figures", "run_figure_names", "draw_run_figures", "RUN_FIGURES"]

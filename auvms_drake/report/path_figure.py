@@ -11,10 +11,12 @@ from __future__ import annotations
 import matplotlib.patches
 import numpy as np
 
-from auvms_drake.report.plotting import BOLD, MM, WINDOW, color_of, faint, legend_below, moving_rms, plt
+from auvms_drake.report.plotting import BOLD, MM, WINDOW, color_of, faint, fixed_layout, legend_below, moving_rms, plt
 
 
 # ---------------------------------------------------------------- path geometry
+BLOCK = 8  # segments per block of the nearest-segment search
+
 def path_deviation(desired, actual, window: int = 200):
     """Cross-track deviation of `actual` from the polyline `desired` (same rows, m; 2 or 3
     columns) and the arc length along `desired` of the nearest point (m).
@@ -30,29 +32,57 @@ def path_deviation(desired, actual, window: int = 200):
     n = len(desired)
     if n < 2:
         return np.zeros(n), np.zeros(n)
-    a, b = desired[:-1], desired[1:]
-    seg = b - a
+    a, seg = desired[:-1], np.diff(desired, axis=0)
     seg_len2 = np.einsum("ij,ij->i", seg, seg)
     arc = np.concatenate([[0.0], np.cumsum(np.sqrt(seg_len2))])
-    deviation, along = np.empty(n), np.empty(n)
-    offsets = np.arange(-window, window)
-    for lo in range(0, n, 2000):
-        rows = np.arange(lo, min(lo + 2000, n))
-        j = np.clip(rows[:, None] + offsets[None, :], 0, n - 2)  # candidate segments
-        p = actual[rows][:, None, :]
-        d = p - a[j]
-        s = np.clip(np.einsum("rkj,rkj->rk", d, seg[j]) / np.maximum(seg_len2[j], 1e-300), 0.0, 1.0)
-        foot = a[j] + s[..., None] * seg[j]
-        dist2 = np.sum((p - foot) ** 2, axis=2)
-        best = np.argmin(dist2, axis=1)
-        r = np.arange(len(rows))
-        jb, sb = j[r, best], s[r, best]
-        sign = 1.0
-        if desired.shape[1] == 2:
-            sign = np.sign(seg[jb, 0] * d[r, best, 1] - seg[jb, 1] * d[r, best, 0])
-        deviation[rows] = sign * np.sqrt(dist2[r, best])
-        along[rows] = arc[jb] + sb * np.sqrt(seg_len2[jb])
-    return deviation, along
+    rows = np.arange(n)
+
+    def nearest_on(j):
+        """(squared distance, fraction along) of each sample's nearest point on segment j."""
+        d = actual - a[j]
+        s = np.clip(np.einsum("ij,ij->i", d, seg[j]) / np.maximum(seg_len2[j], 1e-300), 0.0, 1.0)
+        return np.einsum("ij,ij->i", d - s[:, None] * seg[j], d - s[:, None] * seg[j]), s
+
+    # Exact, without trying every candidate: the segments go in blocks of BLOCK, each inside
+    # a ball (centre, radius); a block whose ball is farther from a sample than the best
+    # segment found so far cannot hold a nearer one. Blocks nearest first, so that most
+    # samples look into one or two of their ~50 blocks.
+    blocks = np.arange(0, n - 1, BLOCK)
+    vertices = [desired[b:min(b + BLOCK, n - 1) + 1] for b in blocks]
+    centres = np.array([v.mean(axis=0) for v in vertices])
+    radii = np.array([np.sqrt(np.max(np.sum((v - c) ** 2, axis=1))) for v, c in zip(vertices, centres)])
+    first = np.clip(rows - window, 0, n - 2)  # the window: segments first..last of each sample
+    last = np.clip(rows + window - 1, 0, n - 2)
+    lo_block, hi_block = first // BLOCK, last // BLOCK
+    count = int(np.max(hi_block - lo_block)) + 1
+    candidate = np.minimum(lo_block[:, None] + np.arange(count)[None, :], len(blocks) - 1)
+    gap = np.linalg.norm(actual[:, None, :] - centres[candidate], axis=2) - radii[candidate]
+    gap[lo_block[:, None] + np.arange(count)[None, :] > hi_block[:, None]] = np.inf
+    order = np.argsort(gap, axis=1)
+    best2, best_j = np.full(n, np.inf), np.zeros(n, dtype=int)
+    for rank in range(count):
+        block = candidate[rows, order[:, rank]]
+        bound = gap[rows, order[:, rank]]
+        todo = np.flatnonzero((bound <= np.sqrt(best2)) & np.isfinite(bound))
+        if todo.size == 0:
+            break
+        for k in range(BLOCK):
+            j = blocks[block[todo]] + k
+            inside = (j >= first[todo]) & (j <= last[todo])
+            j = np.minimum(j, n - 2)
+            d = actual[todo] - a[j]
+            sj = np.clip(np.einsum("ij,ij->i", d, seg[j]) / np.maximum(seg_len2[j], 1e-300), 0.0, 1.0)
+            r = d - sj[:, None] * seg[j]
+            d2 = np.where(inside, np.einsum("ij,ij->i", r, r), np.inf)
+            # equal distances (a hold repeats a point): the first segment, as a full search finds
+            better = (d2 < best2[todo]) | ((d2 == best2[todo]) & (j < best_j[todo]))
+            best2[todo[better]], best_j[todo[better]] = d2[better], j[better]
+    d2, s = nearest_on(best_j)
+    deviation = np.sqrt(d2)
+    if desired.shape[1] == 2:
+        d = actual - a[best_j]
+        deviation *= np.sign(seg[best_j, 0] * d[:, 1] - seg[best_j, 1] * d[:, 0])
+    return deviation, arc[best_j] + s * np.sqrt(seg_len2[best_j])
 
 
 def _time_ticks(t, desired, times):
@@ -84,7 +114,7 @@ def path_figure(t, desired, paths: dict, title: str, after: float = 5.0, vehicle
     s; below, the cross-track deviation (mm) along the path."""
     dims = desired.shape[1]
     views = _VIEWS[dims]
-    fig = plt.figure(figsize=(11, 8.5) if dims == 2 else (13, 8.5), layout="constrained")
+    fig = plt.figure(figsize=(11, 8.5) if dims == 2 else (13, 8.5))
     columns = 2 if dims == 2 else 3
     grid_spec = fig.add_gridspec(2, columns, height_ratios=[2.2, 1], width_ratios=[1.35, 1] if dims == 2 else None)
     view_axes = [fig.add_subplot(grid_spec[0, k]) for k in range(len(views))]
@@ -144,9 +174,10 @@ def path_figure(t, desired, paths: dict, title: str, after: float = 5.0, vehicle
     dev_ax.set_xlabel("arc length along the desired path (m); top: desired time")
     dev_ax.set_ylabel("cross-track deviation (mm)\n+ left of travel" if dims == 2 else "distance from the desired path (mm)")
     dev_ax.grid(True, alpha=0.3)
-    legend_below(fig, [ax], ncol=len(paths) + 3)
+    handles = ax.get_legend_handles_labels()[1]
+    rows = legend_below(fig, [ax], ncol=min(len(handles), 6))
     fig.suptitle(title)
-    return fig
+    return fixed_layout(fig, hspace=0.75, wspace=1.0, legend_rows=rows)
 
 
 def _tick_times(t):

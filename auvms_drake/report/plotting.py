@@ -39,18 +39,36 @@ def moving_rms(t, x, window: float) -> np.ndarray:
     return np.sqrt((x2[1:] - x2[start]) / n)
 
 
+def fixed_layout(fig, *, left=0.9, right=0.3, top=0.6, bottom=0.55, hspace=0.45, wspace=0.85, legend_rows=0):
+    """Fixed margins and gaps, in inches, instead of matplotlib's constrained layout, which
+    lays every figure out in extra passes over all its text (measured: 35-45 % of the saving
+    time, docs/performance.md). legend_rows: rows of a legend below the axes (legend_below)."""
+    width, height = fig.get_size_inches()
+    bottom += 0.28 * legend_rows
+    grid = next((ax.get_subplotspec().get_gridspec() for ax in fig.axes if ax.get_subplotspec() is not None), None)
+    rows, cols = grid.get_geometry() if grid is not None else (1, 1)
+    axes_height = max((height - top - bottom - (rows - 1) * hspace) / rows, 0.1)
+    axes_width = max((width - left - right - (cols - 1) * wspace) / cols, 0.1)
+    fig.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height, top=1 - top / height,
+                        hspace=hspace / axes_height, wspace=wspace / axes_width)
+    fig.auvms_fixed_layout = True
+    return fig
+
+
 def save_figure(fig, path) -> pathlib.Path:
     """PNG at DPI, written atomically (a reader never sees half a file); closes fig.
-    Legends placed outside the axes are kept in the picture."""
+
+    A figure laid out by fixed_layout is drawn once; any other is laid out tightly first
+    (legends outside the axes kept in the picture; one extra render). zlib level 1: the PNG
+    is ~20 % larger, its encoding ~5x faster than the default level 6."""
     from auvms_drake.report.outputs import write_atomically
 
-    # A constrained layout already makes room for legends outside the axes; any other
-    # figure is cropped to what it draws (one extra render).
     tight = {}
-    if fig.get_layout_engine() is None:
+    if not getattr(fig, "auvms_fixed_layout", False) and fig.get_layout_engine() is None:
         fig.tight_layout()
         tight = {"bbox_inches": "tight"}
-    write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=DPI, **tight), binary=True)
+    write_atomically(path, lambda f: fig.savefig(f, format="png", dpi=DPI, pil_kwargs={"compress_level": 1}, **tight),
+                     binary=True)
     plt.close(fig)
     return pathlib.Path(path)
 
@@ -159,16 +177,20 @@ def log_if_decades(ax, arrays, ratio=20.0):
         plain_log_ticks(ax.yaxis)
 
 
-def legend_below(fig, axes, ncol=None, **kw):
-    """One legend for the figure, below the axes (never on the data)."""
+def legend_below(fig, axes, ncol=None, **kw) -> int:
+    """One legend for the figure, below the axes (never on the data); returns its number of
+    rows (0: nothing to list), for fixed_layout's legend_rows."""
     handles, labels = [], []
     for ax in np.ravel(axes):
         for h, label in zip(*ax.get_legend_handles_labels()):
             if label not in labels and not label.startswith("_"):
                 handles.append(h)
                 labels.append(label)
-    if handles:
-        fig.legend(handles, labels, loc="outside lower center", ncol=ncol or min(len(labels), 4), frameon=False, **kw)
+    if not handles:
+        return 0
+    ncol = ncol or min(len(labels), 4)
+    fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.005), ncol=ncol, frameon=False, **kw)
+    return -(-len(labels) // ncol)
 
 
 def color_of(name):

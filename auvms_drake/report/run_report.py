@@ -27,28 +27,37 @@ from auvms_drake.scenario import dump_scenario
 from auvms_drake.simulation.metrics import metric_units
 
 
-def write_run(directory, sim, series, metrics, record: bool = True, live=None) -> bool:
+def write_run(directory, sim, series, metrics, record: bool = True, live=None, workers=None) -> bool:
     """Writes every output of the module docstring into `directory` (an existing, empty
     folder); returns whether the SVG graphs could be made (Graphviz installed). live: a
-    live view, whose browser then gets the replay too."""
-    from auvms_drake.report.diagram_graph import render_graphs
-    from auvms_drake.report.figures import run_figures
+    live view, whose browser then gets the replay too; workers: a
+    report/figure_workers.FigureWorkers that draws the figures meanwhile (None: drawn here,
+    last). Graphviz renders the graphs in the background too."""
+    from auvms_drake.report.diagram_graph import start_graphs
+    from auvms_drake.report.figures import run_figure_names, run_figures, torque_limits
 
     directory = pathlib.Path(directory)
     scenario = sim.scenario
     series = with_true_disturbance(sim, series)
+    controller = metrics["controller"]
+    title = f"{scenario.name}, {'open loop' if controller == 'none' else controller}"
+    drawing = None
+    if workers is not None:
+        drawing = workers.draw(series, run_figure_names(series), directory, controller, title, torque_limits(scenario))
+    graphs = start_graphs(sim.diagram, directory, sim.control.diagram if sim.control is not None else None)
     write_timeseries(directory, series)
     write_json(directory / "metrics.json", {**metrics, "units": metric_units(metrics, series)})
     (directory / "scenario.yaml").write_text(dump_scenario(scenario))
-    controller = metrics["controller"]
     if record:
         from auvms_drake.report.recording import recording_html
 
         scene = live.scene if live is not None else None
         (directory / "recording.html").write_text(recording_html(scenario, controller, series, scene=scene))
-    _, has_dot = render_graphs(sim.diagram, directory, sim.control.diagram if sim.control is not None else None)
-    label = "open loop" if controller == "none" else controller
-    run_figures(series, directory, controller, f"{scenario.name}, {label}", scenario)
+    if drawing is None:
+        run_figures(series, directory, controller, title, scenario)
+    else:
+        drawing.result()
+    _, has_dot = graphs.wait()
     return has_dot
 
 

@@ -10,8 +10,8 @@ import numpy as np
 
 from auvms_drake.control.task_axes import error_unit, force_unit, is_rotational
 from auvms_drake.report.plotting import (
-    BOLD, MM, SMOOTH, WINDOW, color_of, faint, legend_below, log_bottom, moving_mean, moving_rms, plt, positive,
-    rate_rms, scale_for, strings,
+    BOLD, MM, SMOOTH, WINDOW, color_of, faint, fixed_layout, legend_below, log_bottom, moving_mean, moving_rms, plt,
+    positive, rate_rms, scale_for, strings,
 )
 
 
@@ -23,7 +23,7 @@ def axes_of(series) -> list:
 def control_input_figure(runs: dict, title: str):
     """||tau_ct|| (faint, with its 2 s moving RMS in bold) and the roughness of the
     commands: 2 s moving RMS of ||d tau_ct / dt|| and of ||d thrust / dt||, log scale."""
-    fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True)
     roughness = {1: [], 2: []}
     # A pose task's moments (N m) are left out of the norms: the force axes' (N) only.
     forces = slice(0, min(3, next(iter(runs.values()))["tau_ct"].shape[1]))
@@ -43,6 +43,7 @@ def control_input_figure(runs: dict, title: str):
     skip = int(np.searchsorted(next(iter(runs.values()))["t"], 1.0))  # the first second starts from rest
     for k in (1, 2):
         scale_for(axes[k], roughness[k], skip)
+        _note_off_scale(axes[k], roughness[k], "N/s")
     pose = next(iter(runs.values()))["tau_ct"].shape[1] > 3
     axes[0].set_ylabel("||tau_ct|| (N" + ", force axes)" if pose else "||tau_ct|| (N)")
     axes[0].set_title(f"task force command (faint: 100 Hz samples; bold: RMS over {WINDOW:g} s)", fontsize=9)
@@ -58,10 +59,23 @@ def control_input_figure(runs: dict, title: str):
         keep = [(h, lab) for h, lab in zip(handles, labels) if lab.startswith("  ")]
         ax.legend([h for h, _ in keep], [lab.strip() for _, lab in keep], loc="upper left",
                   bbox_to_anchor=(1.005, 1.0), fontsize=8, frameon=False, handlelength=0)
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), frameon=False)
+    rows = 0
+    if len(runs) > 1:  # one run: the title names it
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, 0.005), ncol=len(labels), frameon=False)
+        rows = 1
     fig.suptitle(title)
-    return fig
+    longest = max(len(name) for name in runs)
+    return fixed_layout(fig, right=2.1 + 0.07 * longest, hspace=0.5, legend_rows=rows)
+
+
+def _note_off_scale(ax, arrays, unit):
+    """Says, in the panel, how high a start-up peak cut by the axis went."""
+    peak = max((float(np.nanmax(a)) for a in arrays if len(a)), default=0.0)
+    top = ax.get_ylim()[1]
+    if peak > top:
+        ax.text(0.01, 0.97, f"start-up peak {peak:.3g} {unit} off scale", transform=ax.transAxes, va="top", fontsize=8,
+                color="0.3")
 
 
 def error_norm_figure(runs: dict, title: str):
@@ -72,7 +86,7 @@ def error_norm_figure(runs: dict, title: str):
     groups = [(slice(0, min(m, 3)), "||mu_d - mu||" if m <= 3 else "||p_d - p_WT||", "mm")]
     if m > 3:
         groups.append((slice(3, m), "||phi error||", "mrad"))
-    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 4.5 * len(groups)), sharex=True, layout="constrained",
+    fig, axes = plt.subplots(len(groups), 1, figsize=(10, 4.5 * len(groups)), sharex=True,
                              squeeze=False)
     for ax, (cols, label, unit) in zip(axes[:, 0], groups):
         samples = []
@@ -85,11 +99,13 @@ def error_norm_figure(runs: dict, title: str):
         log_bottom(ax, samples)
         ax.set_ylabel(f"{label} ({unit}, log)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
+        if len(runs) > 1:  # one run: the title names it
+            ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
     axes[-1, 0].set_xlabel("t (s)")
     axes[0, 0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
     fig.suptitle(title)
-    return fig
+    right = 0.6 + 0.1 * max(len(name) for name in runs) if len(runs) > 1 else 0.3
+    return fixed_layout(fig, right=right, hspace=0.45)
 
 
 def axis_error_figure(runs: dict, title: str):
@@ -97,7 +113,7 @@ def axis_error_figure(runs: dict, title: str):
     RMS bold."""
     names = axes_of(next(iter(runs.values())))
     height = 3.25 if len(names) <= 3 else 2.4
-    fig, axes = plt.subplots(len(names), 1, figsize=(10, height * len(names)), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, height * len(names)), sharex=True)
     for k, axis in enumerate(names):
         ax = axes[k]
         samples = []
@@ -112,9 +128,9 @@ def axis_error_figure(runs: dict, title: str):
         ax.grid(True, which="both", alpha=0.3)
     axes[-1].set_xlabel("t (s)")
     axes[0].set_title(f"faint: 100 Hz samples; bold: RMS over {WINDOW:g} s", fontsize=9)
-    legend_below(fig, axes)
+    rows = legend_below(fig, axes) if len(runs) > 1 else 0  # one run: the title names it
     fig.suptitle(title)
-    return fig
+    return fixed_layout(fig, hspace=0.25, legend_rows=rows)
 
 
 def estimator_figure(series, label: str, title: str):
@@ -126,7 +142,7 @@ def estimator_figure(series, label: str, title: str):
     true, est = series["tau_dis"], series["tau_dis_hat"]
     names = axes_of(series)[: true.shape[1]]
     height = 2.85 if len(names) <= 3 else 2.3
-    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, height * (len(names) + 1)), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(len(names) + 1, 1, figsize=(10, height * (len(names) + 1)), sharex=True)
     smooth = moving_mean(t, true, SMOOTH)
     late = t >= min(5.0, t[-1])
     errors = []
@@ -154,15 +170,15 @@ def estimator_figure(series, label: str, title: str):
     axes[-1].set_title(f"estimation error: tau_dis (mean over {SMOOTH:g} s) - tau^_dis, RMS over {WINDOW:g} s", fontsize=9)
     axes[-1].grid(True, which="both", alpha=0.3)
     axes[-1].legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False)
-    legend_below(fig, axes[:-1], ncol=1)
+    rows = legend_below(fig, axes[:-1], ncol=1)
     fig.suptitle(title)
-    return fig
+    return fixed_layout(fig, right=0.9, hspace=0.45, legend_rows=rows)
 
 
 def estimator_error_figure(runs: dict, title: str):
     """Per axis, the 2 s moving RMS of tau_dis (mean over SMOOTH) - tau^_dis of each run."""
     names = axes_of(next(iter(runs.values())))
-    fig, axes = plt.subplots(len(names), 1, figsize=(10, 3 * len(names)), sharex=True, layout="constrained", squeeze=False)
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 3 * len(names)), sharex=True, squeeze=False)
     axes = axes[:, 0]
     errors = []
     for k, axis in enumerate(names):
@@ -179,9 +195,9 @@ def estimator_error_figure(runs: dict, title: str):
     axes[-1].set_xlabel("t (s)")
     axes[0].set_title(f"tau_dis (true, reconstructed, mean over {SMOOTH:g} s) - tau^_dis (estimate), RMS over {WINDOW:g} s",
                       fontsize=9)
-    legend_below(fig, axes)
+    rows = legend_below(fig, axes)
     fig.suptitle(title)
-    return fig
+    return fixed_layout(fig, hspace=0.25, legend_rows=rows)
 
 
 def task_space_figure(series, label: str, title: str):
@@ -190,7 +206,7 @@ def task_space_figure(series, label: str, title: str):
     t = series["t"]
     names = axes_of(series)
     err = series["ee_desired"] - series["ee"]
-    fig, ax = plt.subplots(len(names), 2, figsize=(11, 2.6 * len(names) + 0.8), sharex=True, layout="constrained", squeeze=False)
+    fig, ax = plt.subplots(len(names), 2, figsize=(11, 2.6 * len(names) + 0.8), sharex=True, squeeze=False)
     late = t >= min(5.0, t[-1])
     for k, axis in enumerate(names):
         unit, big = ("rad", "mrad") if is_rotational(axis) else ("m", "mm")
@@ -210,9 +226,9 @@ def task_space_figure(series, label: str, title: str):
             a.grid(True, alpha=0.3)
     for a in ax[-1]:
         a.set_xlabel("t (s)")
-    legend_below(fig, ax, ncol=2)
+    rows = legend_below(fig, ax, ncol=2)
     fig.suptitle(title)
-    return fig
+    return fixed_layout(fig, top=0.5, hspace=0.25, wspace=0.95, legend_rows=rows)
 
 
 __all__ = ["control_input_figure", "error_norm_figure", "axis_error_figure", "task_space_figure",

@@ -16,9 +16,15 @@ import math
 
 import numpy as np
 
-from auvms_drake.report.plotting import LIMIT, SMOOTH, color_of, faint, grid, legend_below, limit_lines, moving_mean, plt, strings
+from auvms_drake.report.plotting import (
+    LIMIT, SMOOTH, color_of, faint, fixed_layout, grid, legend_below, limit_lines, moving_mean, plt, strings,
+)
 
 DEG = 180.0 / math.pi
+# An actuator panel shows its limits when the signal reaches this share of them; below it the
+# axis is scaled to the signal (drawn to the limits it would be a flat line) and the title
+# says how far the limits are.
+LIMIT_SHOWN = 0.6
 
 
 def _planar(series) -> bool:
@@ -55,7 +61,7 @@ def pose_figure(series, title):
     positions = "xy" if planar else "xyz"
     angles = (("yaw (unwrapped)", 2),) if planar else (("roll", 0), ("pitch", 1), ("yaw (unwrapped)", 2))
     rows = max(len(positions), len(angles))
-    fig, ax = plt.subplots(rows, 2, figsize=(11, 2.3 * rows + 0.5), sharex=True, layout="constrained", squeeze=False)
+    fig, ax = plt.subplots(rows, 2, figsize=(11, 2.3 * rows + 0.5), sharex=True, squeeze=False)
     rpy = series["rpy_WB"].copy()
     rpy[:, 2] = np.unwrap(rpy[:, 2])  # yaw keeps turning; roll and pitch stay small
     for k, axis in enumerate(positions):
@@ -67,7 +73,7 @@ def pose_figure(series, title):
     _hide_unused(ax, len(positions), len(angles))
     what = "heading (the planar base)" if planar else "attitude R_WB = Rz(yaw) Ry(pitch) Rx(roll)"
     fig.suptitle(f"{title}: position of the vehicle origin Bo in W (z up) and {what}")
-    return fig
+    return fixed_layout(fig, top=0.5, hspace=0.3, wspace=0.9)
 
 
 def body_velocity_figure(series, title):
@@ -77,7 +83,7 @@ def body_velocity_figure(series, title):
     linear = "uv" if planar else "uvw"
     angular = (("r", 5),) if planar else (("p", 3), ("q", 4), ("r", 5))
     rows = max(len(linear), len(angular))
-    fig, ax = plt.subplots(rows, 2, figsize=(11, 2.3 * rows + 0.5), sharex=True, layout="constrained", squeeze=False)
+    fig, ax = plt.subplots(rows, 2, figsize=(11, 2.3 * rows + 0.5), sharex=True, squeeze=False)
     current_B = np.einsum("nij,nj->ni", R_BW(series["rpy_WB"]), series["current"]) if "current" in series else None
     for k, name in enumerate(linear):
         ax[k, 0].plot(t, nu[:, k], color="tab:blue", lw=1.0, label="vehicle (through the ground)")
@@ -91,13 +97,13 @@ def body_velocity_figure(series, title):
     ax[0, 0].legend(loc="best", fontsize=8, frameon=False)
     components = "[u, v, r]" if planar else "[u, v, w, p, q, r]"
     fig.suptitle(f"{title}: body velocity {components} in the vehicle frame B")
-    return fig
+    return fixed_layout(fig, top=0.5, hspace=0.3, wspace=0.9)
 
 
 def joints_figure(series, title):
     t = series["t"]
     q_names, joint_names = strings(series, "q_names"), strings(series, "joint_q_names")
-    fig, ax = plt.subplots(figsize=(11, 4), layout="constrained")
+    fig, ax = plt.subplots(figsize=(11, 4))
     for name in joint_names:
         ax.plot(t, DEG * series["q"][:, q_names.index(name)], lw=1.0, label=name)
     ax.set_ylabel("joint angle (deg)")
@@ -105,7 +111,8 @@ def joints_figure(series, title):
     ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False, fontsize=8)
     grid(ax)
     ax.set_title(f"{title}: joint angles (cf. the paper's Fig. 11)")
-    return fig
+    width = max((len(n) for n in joint_names), default=4)
+    return fixed_layout(fig, top=0.4, right=0.75 + 0.075 * width)
 
 
 def _channels(series, torque_limits):
@@ -128,13 +135,14 @@ def _channels(series, torque_limits):
 def actuators_figure(runs: dict, title: str, torque_limits=None):
     """Each thruster's delivered thrust and each motor's applied torque: one run plainly,
     several with their samples faint and the mean over SMOOTH bold. A limit within reach
-    (peak >= 20 % of it) is drawn (forward +, reverse -), with the % of the limit on the
+    (peak >= LIMIT_SHOWN of it) is drawn (forward +, reverse -), with the % of the limit on the
     right; a far one is said in words, so that the signal is not a flat line."""
     first = next(iter(runs.values()))
     channels = [c for c in _channels(first, torque_limits) if c[0] in first]
     cols = 2 if len(channels) > 1 else 1
     rows = max(1, math.ceil(len(channels) / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(11, 1.9 * rows + 1.3), sharex=True, layout="constrained", squeeze=False)
+    fig, axes = plt.subplots(rows, cols, figsize=(11, 1.9 * rows + 1.3), sharex=True, squeeze=False)
+    drawn_limits = False
     for ax, (key, i, ylabel, forward, reverse) in zip(axes.flat, channels):
         peaks = []
         for name, s in runs.items():
@@ -142,7 +150,7 @@ def actuators_figure(runs: dict, title: str, torque_limits=None):
                 continue
             y = s[key][:, i]
             if len(runs) == 1:
-                ax.plot(s["t"], y, color=color_of(name) or "tab:orange", lw=0.8, label=name)
+                ax.plot(s["t"], y, color=color_of(name) or "tab:orange", lw=0.8)  # the title names the one run
             else:
                 faint(ax, s["t"], y, color_of(name))
                 ax.plot(s["t"], moving_mean(s["t"], y, SMOOTH), color=color_of(name), lw=1.1, label=name)
@@ -152,8 +160,9 @@ def actuators_figure(runs: dict, title: str, torque_limits=None):
         finite = forward is not None and math.isfinite(forward) and math.isfinite(reverse)
         share = max(up / forward, down / reverse, 0.0) if finite else None
         note = ""
-        if finite and share >= 0.2:
+        if finite and share >= LIMIT_SHOWN:
             limit_lines(ax, forward, reverse)
+            drawn_limits = True
             lo, hi = ax.get_ylim()
             ax.set_ylim(min(lo, -1.08 * reverse), max(hi, 1.08 * forward))
         elif finite:  # drawn to the limits the signal would be a flat line
@@ -166,10 +175,11 @@ def actuators_figure(runs: dict, title: str, torque_limits=None):
         ax.set_visible(False)
     for ax in axes[-1]:
         ax.set_xlabel("t (s)")
-    axes[0, 0].plot([], [], **LIMIT, label="limit (forward + / reverse -)")
-    legend_below(fig, axes)
+    if drawn_limits:
+        axes[0, 0].plot([], [], **LIMIT, label="limit (forward + / reverse -)")
+    rows = legend_below(fig, axes, ncol=len(runs) + 1)
     fig.suptitle(title if len(runs) == 1 else f"{title} (faint: 100 Hz samples; bold: mean over {SMOOTH:g} s)")
-    return fig
+    return fixed_layout(fig, top=0.55, hspace=0.42, wspace=0.9, legend_rows=rows)
 
 
 __all__ = ["pose_figure", "body_velocity_figure", "joints_figure", "actuators_figure", "R_BW"]
