@@ -211,14 +211,19 @@ def test_recording_holds_the_models_bodies_posed_from_the_log(shipped_run):
     quaternion = track(f"/{rov.MODEL_NAME}/{rov.VEHICLE_BODY}", ".quaternion")  # three.js [x, y, z, w]
     q = data["q"][::stride]
     np.testing.assert_allclose([quaternion[k] for k in frames], np.column_stack([q[:, 1:4], q[:, 0]]), atol=1e-9)
-    # one thrust arrow per thruster, 2 m at the largest limit (51.44 N: 1 m = 25.7 N) per N of
-    # its logged thrust (held between changes)
-    m_per_n = 2.0 / rov.T200_MAX_FORWARD
+    # one thrust arrow per thruster: its shaft 1.5 vehicle sizes (twice the farthest thruster's
+    # distance from Bo) long at the run's largest |thrust|, per N of its logged thrust (held
+    # between changes)
+    from auvms_drake.report.recording import THRUST_PEAK_SIZES
+
+    size = 2 * max(math.dist(p, (0, 0, 0)) for _, p, _ in rov.THRUSTER_TABLE)
+    m_per_n = THRUST_PEAK_SIZES * size / np.max(np.abs(data["thrust"]))
     for i, (name, _, _) in enumerate(rov.THRUSTER_TABLE):
-        keys = track(f"thrust {name} (orange, 1 m = 25.7 N)/arrow", ".scale")
+        keys = track(f"thrust {name} (orange, 1 m = {1 / m_per_n:.3g} N)/arrow/shaft", ".scale")
         last = frames[-1]
         held = keys[max(f for f in keys if f <= last)]
-        assert held[2] == pytest.approx(m_per_n * data["thrust"][last * stride, i], abs=6e-5)
+        expected = m_per_n * data["thrust"][last * stride, i]
+        assert held[2] == pytest.approx(expected if abs(expected) >= 1e-3 else 1e-4, abs=6e-5)
     assert "<title>auvms none on bluerov2_heavy_alpha:" in page and 'id="auvms-legend"' in page
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import io
+import json
 import re
 import subprocess
 import sys
@@ -141,21 +142,34 @@ def test_recording_replays_the_logged_series(name):
         q_WB = series["q"][::stride, :4]
         np.testing.assert_allclose(wxyz * np.sign(np.sum(wxyz * q_WB, axis=1))[:, None], q_WB, atol=1e-9)
 
-    # Each thrust arrow's length is THRUST_ARROW_M at the largest thrust limit (planar: 0.02 m/N,
-    # 1 m = 50 N) times its logged thrust, signed, at each frame where it changed (unchanged
-    # values are not repeated; held in between).
+    # Each thrust arrow's shaft is THRUST_PEAK_SIZES vehicle sizes (twice the farthest thruster's
+    # distance from Bo) long at the run's largest |thrust|, times its logged thrust, signed, at
+    # each frame where it changed (unchanged values are not repeated; held in between); its head
+    # sits at the shaft's end; the arrow starts THRUST_OFFSET_SIZES sizes beyond the thruster,
+    # on the side it points to.
     units = scenario.thrusters.units
-    m_per_n = recording.THRUST_ARROW_M / max(max(u.max_forward, u.max_reverse) for u in units)
-    if planar:
-        assert m_per_n == pytest.approx(0.02)
+    size = max(0.3, 2 * max(np.linalg.norm(u.p_BoT_B) for u in units))
+    m_per_n = recording.THRUST_PEAK_SIZES * size / np.max(np.abs(series["thrust"]))
+    label = f"(orange, 1 m = {1 / m_per_n:.3g} N)"
+
+    def held(keys, k):
+        return keys[max(f for f in keys if f <= k)]
+
     for i, unit in enumerate(units):
-        keys = _track(animation, f"thrust {unit.name} (orange, 1 m = {1 / m_per_n:.3g} N)/arrow", ".scale")
+        arrow = f"thrust {unit.name} {label}/arrow"
+        shaft, head = _track(animation, f"{arrow}/shaft", ".scale"), _track(animation, f"{arrow}/head", ".position")
+        start = _track(animation, arrow, ".position")
         for k in range(len(frames)):
-            held = keys[max(f for f in keys if f <= k)]
-            assert held[2] == pytest.approx(m_per_n * series["thrust"][k * stride, i], abs=6e-5)
-    largest = max(abs(v[2]) for i, u in enumerate(units)
-                  for v in _track(animation, f"thrust {u.name} (orange, 1 m = {1 / m_per_n:.3g} N)/arrow", ".scale").values())
-    assert largest > 0.05  # real thrusts, not zero-length arrows
+            length = m_per_n * series["thrust"][k * stride, i]
+            if abs(length) < 2e-3:
+                continue
+            assert held(shaft, k)[2] == pytest.approx(length, abs=6e-5)
+            assert held(head, k)[2] == pytest.approx(length, abs=6e-5)
+            assert held(start, k)[2] == pytest.approx(np.sign(length) * recording.THRUST_OFFSET_SIZES * size, abs=6e-5)
+    largest = max(abs(v[2]) for u in units for v in _track(animation, f"thrust {u.name} {label}/arrow/shaft", ".scale").values())
+    # the run's peak (over the recorded frames: the peak itself may fall between two)
+    assert largest == pytest.approx(m_per_n * np.max(np.abs(series["thrust"][::stride])), abs=1e-4)
+    assert largest <= recording.THRUST_PEAK_SIZES * size + 1e-4
 
     # The current arrow rides above the vehicle, 2.5 m per m/s long, pointing with the water.
     current = _track(animation, "(cyan arrow, 1 m = 0.4 m per s)/arrow", ".scale")
@@ -173,7 +187,9 @@ def test_recording_replays_the_logged_series(name):
         assert second_piece == {0: False, round(1.0 * fps): True}, path
 
     objects = {c["path"] for c in commands if c["type"] == "set_object"}
-    assert "/desired tool path (green)" in objects and "/seabed (1 m grid)/sand" in objects
+    assert "/seabed (1 m grid)/sand" in objects
+    if planar or np.ptp(series["ee_desired"][:, :3], axis=0).max() > 1e-3:  # a 3-D path that moves (not a hold)
+        assert any(o.startswith("/desired tool path (green)") for o in objects)
     background = {c["property"]: c["value"] for c in commands if c["type"] == "set_property" and c["path"].startswith("/Background")}
     assert background["top_color"] == WATER_TOP
     camera = [c for c in commands if c["type"] == "set_target"][-1]["value"]
@@ -184,6 +200,15 @@ def test_recording_replays_the_logged_series(name):
     np.testing.assert_allclose([camera[0], -camera[2], camera[1]], target, atol=1e-9)
 
     assert 'id="auvms-legend"' in page and f"1 m = {1 / m_per_n:.3g} N" in page and "viewer.gui.open()" in page
+    # The camera follows the vehicle's frame, with a switch to the whole run.
+    view = json.loads(re.search(r"const view = (\{.*?\});", page).group(1))
+    assert view["follow"] and "/".join(view["path"]).endswith(scenario.model.vehicle_body) and 'id="auvms-camera"' in page
+    if not planar:  # a translucent hull, tubes for the paths, the desired path's shadow
+        opacity = {c["value"] for c in commands if c["type"] == "set_property" and c["property"] == "modulated_opacity"}
+        assert opacity and all(abs(v - recording.HULL_OPACITY) <= 0.02 for v in opacity)  # the slider's steps
+        assert "/desired path's shadow and drop lines/drops" in objects
+        if np.ptp(series["ee_desired"][:, :3], axis=0).max() > 1e-3:  # a path that moves (not a hold)
+            assert {"/desired tool path (green)/tube", "/desired path's shadow and drop lines/shadow"} <= objects
     assert f"<title>auvms proposed on {scenario.name}" in page
 
 
@@ -227,3 +252,28 @@ def test_live_view_waits_for_enter_on_a_terminal(monkeypatch, capsys):
     _keep_serving()
     assert stdin.tell() == 1  # it read the Enter
     assert "press Enter" in capsys.readouterr().out
+
+
+def test_a_tube_lies_at_its_radius_around_the_path_without_twisting():
+    """report/meshcat_tools.tube on a helix: each ring's vertices are `radius` from their
+    centre point, in the plane normal to the path, evenly around it; the faces join
+    neighbouring rings only."""
+    from auvms_drake.report.meshcat_tools import tube
+
+    s = np.linspace(0, 4 * np.pi, 400)
+    helix = np.column_stack([np.cos(s), np.sin(s), 0.2 * s])
+    vertices, faces = tube(helix, 0.05, sides=8)
+    rings = vertices.T.reshape(len(helix), 8, 3)
+    offsets = rings - helix[:, None, :]
+    np.testing.assert_allclose(np.linalg.norm(offsets, axis=2), 0.05, rtol=1e-9)
+    tangent = np.gradient(helix, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1)[:, None]
+    assert np.max(np.abs(np.einsum("nkj,nj->nk", offsets, tangent))) < 1e-12
+    # evenly around: neighbouring vertices of a ring 45 degrees apart
+    chord = np.linalg.norm(np.diff(rings, axis=1), axis=2)
+    np.testing.assert_allclose(chord, 2 * 0.05 * np.sin(np.pi / 8), rtol=1e-9)
+    # no twist: a vertex's offset turns little from one ring to the next
+    turn = np.einsum("nkj,nkj->nk", offsets[1:], offsets[:-1]) / 0.05 ** 2
+    assert turn.min() > np.cos(0.1)
+    ring_of = faces // 8
+    assert faces.max() < len(vertices.T) and np.all(ring_of.max(axis=0) - ring_of.min(axis=0) == 1)

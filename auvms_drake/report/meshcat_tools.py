@@ -65,6 +65,73 @@ def add_arrow(meshcat, path, color, shaft_radius, head_radius):
     meshcat.SetTransform(f"{path}/arrow/head", RigidTransform(RollPitchYaw(math.pi, 0.0, 0.0), [0.0, 0.0, 1.0]))
 
 
+def add_thrust_arrow(meshcat, path, color, shaft_radius, head_radius, head_length):
+    """An arrow along +z at `path`/arrow whose head keeps its size: `path`/arrow/shaft is
+    scaled in z to the length (a unit cylinder from 0 to 1), `path`/arrow/head is moved to the
+    shaft's end and flipped with it (thrust_arrow_keys). A small thrust still shows its head."""
+    from pydrake.geometry import Cylinder, MeshcatCone
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    meshcat.SetObject(f"{path}/arrow/shaft/cylinder", Cylinder(shaft_radius, 1.0), rgba(color))
+    meshcat.SetTransform(f"{path}/arrow/shaft/cylinder", RigidTransform([0.0, 0.0, 0.5]))
+    meshcat.SetObject(f"{path}/arrow/head/cone", MeshcatCone(head_length, head_radius, head_radius), rgba(color))
+    meshcat.SetTransform(f"{path}/arrow/head/cone", RigidTransform(RollPitchYaw(math.pi, 0.0, 0.0), [0.0, 0.0, head_length]))
+
+
+HIDDEN = 1e-4  # the scale of an arrow part that shows nothing (three.js keeps a zero scale badly)
+
+
+def thrust_arrow_pose(length: float, offset: float):
+    """(arrow position, shaft scale, head position, head scale) of a thrust arrow `length` m
+    long (negative: backwards) starting `offset` m beyond the thruster on the side it points to."""
+    if abs(length) < 1e-3:  # nothing to show
+        return [0.0, 0.0, 0.0], [1.0, 1.0, HIDDEN], [0.0, 0.0, 0.0], [HIDDEN] * 3
+    sign = 1.0 if length > 0 else -1.0
+    return [0.0, 0.0, sign * offset], [1.0, 1.0, length], [0.0, 0.0, length], [1.0, 1.0, sign]
+
+
+def add_triad(meshcat, path, length, radius, opacity=1.0):
+    """A frame's axes at `path`: x red, y green, z blue cylinders `length` m long."""
+    from pydrake.geometry import Cylinder
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    for axis, color, R in (("x", (0.9, 0.1, 0.1), RotationMatrix.MakeYRotation(math.pi / 2)),
+                           ("y", (0.1, 0.8, 0.1), RotationMatrix.MakeXRotation(-math.pi / 2)),
+                           ("z", (0.15, 0.3, 1.0), RotationMatrix())):
+        meshcat.SetObject(f"{path}/{axis}", Cylinder(radius, length), rgba((*color, opacity)))
+        meshcat.SetTransform(f"{path}/{axis}", RigidTransform(R, R.col(2) * (0.5 * length)))
+
+
+def tube(points, radius, sides: int = 8):
+    """A tube of `radius` along a polyline (N x 3): (vertices 3 x M, faces 3 x K), or None.
+    Meshcat's lines are 1 px wide in most browsers; a tube has a width and is shaded."""
+    p = np.asarray(points, dtype=float)
+    step = max(1, len(p) // 2000)
+    p = np.vstack([p[::step], p[-1:]])
+    p = p[np.r_[True, np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6]]  # a hold repeats points
+    if len(p) < 2:
+        return None
+    tangent = np.gradient(p, axis=0)
+    tangent /= np.maximum(np.linalg.norm(tangent, axis=1), 1e-12)[:, None]
+    # Normals carried along the path (parallel transport), so the tube does not twist.
+    normals = np.empty_like(p)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(tangent[0, 2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    n = np.cross(tangent[0], helper)
+    for i, t in enumerate(tangent):
+        n = n - (n @ t) * t
+        n /= max(np.linalg.norm(n), 1e-12)
+        normals[i] = n
+    binormals = np.cross(tangent, normals)
+    angles = 2 * math.pi * np.arange(sides) / sides
+    ring = np.cos(angles)[None, :, None] * normals[:, None, :] + np.sin(angles)[None, :, None] * binormals[:, None, :]
+    vertices = (p[:, None, :] + radius * ring).reshape(-1, 3).T
+    i, k = np.meshgrid(np.arange(len(p) - 1), np.arange(sides), indexing="ij")
+    a, b = i * sides + k, i * sides + (k + 1) % sides
+    faces = np.hstack([np.vstack([a.ravel(), b.ravel(), (a + sides).ravel()]),
+                       np.vstack([b.ravel(), (b + sides).ravel(), (a + sides).ravel()])])
+    return vertices, faces.astype(np.int32)
+
+
 class Keys:
     """Property keys for a recording, without repeating a value that did not change
     (the last key before each change is kept, so interpolation stays flat in between).
@@ -203,6 +270,12 @@ _PAGE_STYLE = """
   #auvms-legend .current { background: rgb(140, 242, 255); color: rgb(140, 242, 255); }
   #auvms-legend .vehicle { background: rgb(89, 153, 255); }
   #auvms-legend .desired { background: rgb(77, 255, 102); }
+  #auvms-legend .tube { height: 9px; background: rgba(77, 255, 102, 0.55); }
+  #auvms-legend .shadow { height: 5px; background: rgba(0, 0, 0, 0.45); }
+  #auvms-legend .triad { height: 4px; background: linear-gradient(90deg, #e61a1a 0 33%, #1acc1a 33% 66%, #264dff 66%); }
+  #auvms-camera { position: absolute; left: 12px; top: 12px; padding: 6px 10px; z-index: 11;
+    background: rgba(0, 18, 30, 0.72); color: #e6f4f8; font: 13px sans-serif; border-radius: 6px;
+    cursor: pointer; user-select: none; }
 </style>
 """
 
@@ -219,15 +292,73 @@ _PAGE_SCRIPT = """
 """
 
 
-def page(static_html: str, title: str, legend: str) -> str:
-    """Meshcat's StaticHtml with a title, the legend, open controls and fog."""
+# The camera: it glides after the vehicle (the target moves a share of the way each frame and
+# the camera with it, so the user's orbit and zoom are kept), or, switched with the button or
+# the C key, stands still framing the whole run. Positions are given in W (z up) and carried
+# into the camera's own frame through the scene's transforms, whatever three.js's axes are.
+_CAMERA_SCRIPT = """
+<div id="auvms-camera" role="button" tabindex="0"></div>
+<script>
+(function () {
+  const THREE = MeshCat.THREE;
+  const view = %(view)s;
+  let following = view.follow;
+  const button = document.getElementById("auvms-camera");
+  function inCamera(p) {
+    const world = viewer.scene.localToWorld(new THREE.Vector3(p[0], p[1], p[2]));
+    return viewer.camera.parent.worldToLocal(world);
+  }
+  function showWhole() {
+    viewer.controls.target.copy(inCamera(view.target));
+    viewer.camera.position.copy(inCamera(view.camera));
+    viewer.controls.update();
+    viewer.set_dirty();
+  }
+  function label() {
+    button.textContent = following ? "camera: following the vehicle (click or press C: the whole run)"
+                                   : "camera: the whole run (click or press C: follow the vehicle)";
+  }
+  function toggle() { following = !following; if (!following) { showWhole(); } label(); }
+  button.addEventListener("click", toggle);
+  document.addEventListener("keydown", function (e) { if (e.key === "c" || e.key === "C") { toggle(); } });
+  label();
+  if (!following) { showWhole(); }
+  const here = new THREE.Vector3();
+  function glide() {
+    requestAnimationFrame(glide);
+    if (!following) { return; }
+    const node = viewer.scene_tree.find(view.path);
+    if (!node || !node.object) { return; }
+    node.object.getWorldPosition(here);
+    const step = viewer.camera.parent.worldToLocal(here).sub(viewer.controls.target).multiplyScalar(%(share)g);
+    if (step.lengthSq() < 1e-12) { return; }
+    viewer.controls.target.add(step);
+    viewer.camera.position.add(step);
+    viewer.controls.update();
+    viewer.set_dirty();
+  }
+  glide();
+})();
+</script>
+"""
+FOLLOW_SHARE = 0.06  # of the way to the vehicle per frame: ~0.3 s to catch up at 60 frames/s
+
+
+def page(static_html: str, title: str, legend: str, camera: dict | None = None) -> str:
+    """Meshcat's StaticHtml with a title, the legend, open controls and fog; camera: the
+    vehicle's Meshcat path (list of names), the whole run's view (target, camera: W, m) and
+    whether to start following (_CAMERA_SCRIPT)."""
+    import json
+
     marker = '<script id="embedded-json"></script>'
     if marker not in static_html:  # an unknown page layout: add nothing rather than break it
         return static_html
     static_html = static_html.replace("<title>Drake MeshCat</title>", f"<title>{html.escape(title)}</title>", 1)
     extra = _PAGE_STYLE + legend + _PAGE_SCRIPT % {"fog": FOG_HEX, "near": 3.0, "far": 16.0}
+    if camera is not None:
+        extra += _CAMERA_SCRIPT % {"view": json.dumps(camera), "share": FOLLOW_SHARE}
     return static_html.replace(marker, extra + marker, 1)
 
 
-__all__ = ["start_meshcat", "rgba", "add_arrow", "Keys", "grid_segments", "ribbon", "three_quaternion",
+__all__ = ["start_meshcat", "rgba", "add_arrow", "add_thrust_arrow", "thrust_arrow_pose", "add_triad", "tube", "Keys", "grid_segments", "ribbon", "three_quaternion",
            "publish_replay", "legend_box", "page", "RECORDING_FPS", "WATER_TOP", "WATER_BOTTOM"]

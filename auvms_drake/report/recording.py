@@ -16,14 +16,20 @@ numbers changed (measured: 256 steps instead of 200 in 2 s, q off by 8e-6 m). In
   every step; it only reads the context), at most LIVE_FPS frames per simulated and per
   wall-clock second.
 
-What the scene draws, for any model: the model's own geometry; an orange arrow per
-thruster, a child of the body that carries it, at the thruster's point along its axis
-(backwards for reverse thrust; 2 m at the largest thrust limit); a cyan arrow for the
-current above the vehicle; the desired tool path and the desired point now (green), the
-tool's path (red) and, in 3-D, the vehicle origin's (blue), each appearing as it is
+What the scene draws, for any model: the model's own geometry (translucent on a floating
+base, so that what is inside or behind the hull shows); an orange arrow per thruster, a child
+of the body that carries it, along its axis (backwards for reverse thrust), starting beyond the
+thruster and with a head of fixed size, so that a small thrust still shows; its scale puts the
+run's largest thrust at THRUST_PEAK_SIZES vehicle sizes (the legend states it); a cyan arrow
+for the current above the vehicle; the desired tool path and the desired point now (green),
+the tool's path (red) and, in 3-D, the vehicle origin's (blue), each appearing as it is
 travelled; a seabed with a 1 m grid below the run. A vehicle on a planar base moves in its
 plane: its paths are flat ribbons (a wide band for the desired one) and its hull casts a
-shadow on the seabed.
+shadow on the seabed. In 3-D the paths are tubes (the desired one wide and translucent, the
+travelled ones thin and bright), and the desired path casts a shadow on the seabed with drop
+lines down to it, for depth. A pose task also shows the desired and the actual tool frames
+(triads: x red, y green, z blue). The camera follows the vehicle; a button (or the C key)
+switches to a fixed view of the whole run.
 """
 
 from __future__ import annotations
@@ -35,21 +41,26 @@ import time
 import numpy as np
 
 from auvms_drake.report.meshcat_tools import (
-    RECORDING_FPS, WATER_BOTTOM, WATER_TOP, Keys, add_arrow, grid_segments, legend_box, page, publish_replay, rgba,
-    ribbon, start_meshcat, three_quaternion,
+    HIDDEN, RECORDING_FPS, WATER_BOTTOM, WATER_TOP, Keys, add_arrow, add_thrust_arrow, add_triad, grid_segments,
+    legend_box, page, publish_replay, rgba, ribbon, start_meshcat, three_quaternion, thrust_arrow_pose, tube,
 )
 
 LIVE_FPS = 32  # live frames per simulated second
-THRUST_ARROW_M = 2.0  # m: a thrust arrow's length at the largest thrust limit
+THRUST_PEAK_SIZES = 1.5  # a thrust arrow's length at the run's largest thrust, in vehicle sizes
+THRUST_OFFSET_SIZES = 0.12  # where a thrust arrow starts: this far beyond the thruster
+LIVE_PEAK_SHARE = 0.3  # live, the largest thrust is not known yet: this share of the largest limit
 CURRENT_M_PER_MPS = 2.5  # the current arrow is 1 m long at 0.4 m/s
 CURRENT_ABOVE = 0.45  # m above the vehicle origin
 SEABED_CLEARANCE = 1.2  # m below the lowest point of the run
+HULL_OPACITY = 0.55  # of a floating vehicle's geometry (a planar one stays opaque: seen from above)
 
 DESIRED_RGBA = (0.3, 1.0, 0.4, 0.6)
+DESIRED_TUBE_RGBA = (0.3, 1.0, 0.4, 0.35)
 DESIRED_POINT_RGBA = (0.35, 1.0, 0.45, 1.0)
 TOOL_RGBA = (1.0, 0.2, 0.2, 1.0)
 VEHICLE_RGBA = (0.35, 0.6, 1.0, 0.9)
 SHADOW_RGBA = (0.0, 0.0, 0.0, 0.35)
+DROP_RGBA = (0.3, 1.0, 0.4, 0.45)
 THRUST_RGBA = (1.0, 0.5, 0.05, 1.0)
 CURRENT_RGBA = (0.55, 0.95, 1.0, 0.85)
 SEABED_RGBA = (0.55, 0.52, 0.40, 1.0)
@@ -57,26 +68,46 @@ SEABED_GRID_RGBA = (0.36, 0.35, 0.27, 1.0)
 # A planar run's paths: a band and a narrow strip on it, slightly apart in height.
 DESIRED_Z, ACTUAL_Z = -0.01, 0.01
 DESIRED_WIDTH, ACTUAL_WIDTH = 0.07, 0.02
+# A 3-D run's paths: tube radii, in vehicle sizes.
+DESIRED_TUBE_SIZES, TRACE_TUBE_SIZES = 0.035, 0.01
+DROP_EVERY_S = 5.0  # a drop line from the desired path to the seabed every this many seconds
+TRIAD_SIZES = 0.3  # a tool frame's axes, in vehicle sizes
 PIN_HEIGHT = 0.18  # m, the planar desired point's marker
 PLANAR_ARROW_Z = 0.2  # planar thrust arrows above the hull's centre plane (above its top)
-CAMERA_OFFSET = {"planar": (-1.2, -2.2, 2.2), "floating": (-0.7, -2.0, 0.7)}  # m from the start, in W
+# The camera's start, from the vehicle (planar: from between it and the tool): m in a planar
+# run (reads well on the paper's 1.6 m hull), vehicle sizes in 3-D.
+CAMERA_OFFSET = {"planar": (-1.2, -2.2, 2.2), "floating": (-1.3, -3.4, 1.2)}
+CAMERA_FOV_DEG = 75.0  # Meshcat's default camera: the fixed view is framed for it
 
 # Scene-tree names: in a live view (no legend page) they are the legend.
 DESIRED_PATH = "/desired tool path (green)"
+DESIRED_SHADOW = "/desired path's shadow and drop lines"
 TOOL_PATH = "/tool path (red line)"
 VEHICLE_PATH = "/vehicle path (blue line)"
 DESIRED_POINT = "/desired tool point now (green)"
+DESIRED_FRAME = "/desired tool frame (triad)"
 CURRENT_ARROW = "/current (cyan arrow, 1 m = 0.4 m per s)"
 SEABED = "/seabed (1 m grid)"
+
+
+def vehicle_size(scenario) -> float:
+    """A length for the vehicle (m): twice its farthest thruster from the origin, at least
+    0.3 m; 1 m without thrusters. It scales the arrows, tubes and triads of 3-D runs."""
+    units = scenario.thrusters.units
+    if not units:
+        return 1.0
+    return max(0.3, 2.0 * max(float(np.linalg.norm(u.p_BoT_B)) for u in units))
 
 
 class Scene:
     """The scenario's model in Meshcat, posed from given positions (never simulated).
 
-    desired: the desired tool path (N x 2 or 3, W), or None; p_WBo, p_WT: the vehicle's and
-    the tool's logged (or expected) positions, which place the seabed and the camera."""
+    desired: the desired task path (N x 2, 3 or 6, W; a pose task's orientation is held, so
+    only its point moves), or None; p_WBo, p_WT: the vehicle's and the tool's logged (or
+    expected) positions, which place the seabed and frame the fixed view; peak_thrust: the
+    run's largest |thrust| (N), which sets the arrows' scale (None: a share of the limits)."""
 
-    def __init__(self, meshcat, scenario, desired=None, p_WBo=None, p_WT=None):
+    def __init__(self, meshcat, scenario, desired=None, p_WBo=None, p_WT=None, peak_thrust=None):
         from pydrake.geometry import Box, Cylinder, MeshcatVisualizer, MeshcatVisualizerParams, Sphere
         from pydrake.math import RigidTransform, RotationMatrix
         from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -90,32 +121,39 @@ class Scene:
         self.plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
         add_model(self.plant, scenario.model)
         self.plant.Finalize()
+        self.layout = plant_layout(self.plant, scenario)
+        self.planar = self.layout.base.kind == "planar"
         params = MeshcatVisualizerParams()
+        if not self.planar:  # the alpha slider (in the controls) starts translucent
+            params.enable_alpha_slider = True
+            params.initial_alpha_slider_value = HULL_OPACITY
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
         self.diagram = builder.Build()
         self.context = self.diagram.CreateDefaultContext()
         self.plant_context = self.plant.GetMyMutableContextFromRoot(self.context)
-        self.layout = plant_layout(self.plant, scenario)
         self.q0, _ = initial_state(self.plant, self.layout, scenario)
-        self.planar = self.layout.base.kind == "planar"
+        self.size = vehicle_size(scenario)
         self.plant.SetPositions(self.plant_context, self.q0)
         self.diagram.ForcedPublish(self.context)  # loads the geometry (not recorded)
         self.tool = self.plant.GetFrameByName(self.layout.tool_frame) if self.layout.tool_frame else None
+        vehicle = self.plant.GetBodyByName(self.layout.vehicle_body)
+        self.vehicle_path = self._body_path(params.prefix, vehicle)
 
         units = scenario.thrusters.units
-        largest = max((max(u.max_forward, u.max_reverse) for u in units if math.isfinite(max(u.max_forward, u.max_reverse))), default=50.0)
-        self.thrust_m_per_n = THRUST_ARROW_M / largest
+        if peak_thrust is None or not peak_thrust > 0:
+            limits = [max(u.max_forward, u.max_reverse) for u in units]
+            finite = [x for x in limits if math.isfinite(x)]
+            peak_thrust = LIVE_PEAK_SHARE * (max(finite) if finite else 50.0)
+        self.thrust_m_per_n = THRUST_PEAK_SIZES * self.size / peak_thrust
+        self.thrust_offset = THRUST_OFFSET_SIZES * self.size
         self.thrust_paths = []
+        width = 0.022 * self.size if self.planar else 0.02 * self.size
         for unit in units:
-            body = self.plant.GetBodyByName(unit.body)
-            model = self.plant.GetModelInstanceName(body.model_instance())
-            body_path = f"/drake/{params.prefix}/{model}/{body.name()}"
-            if not meshcat.HasPath(body_path):
-                raise RuntimeError(f"Meshcat has no frame {body_path} for the thrust arrows")
-            path = f"{body_path}/thrust {unit.name} (orange, 1 m = {1 / self.thrust_m_per_n:.3g} N)"
+            body_path = self._body_path(params.prefix, self.plant.GetBodyByName(unit.body))
+            path = f"{body_path}/thrust {unit.name} (orange, 1 m = {self.thrust_newtons_per_m():.3g} N)"
             p = np.asarray(unit.p_BoT_B, dtype=float) + ([0.0, 0.0, PLANAR_ARROW_Z] if self.planar else 0.0)
             meshcat.SetTransform(path, RigidTransform(RotationMatrix(frame_with_z_along(unit.axis_B)), p))
-            add_arrow(meshcat, path, THRUST_RGBA, 0.018 if self.planar else 0.008, 0.045 if self.planar else 0.022)
+            add_thrust_arrow(meshcat, path, THRUST_RGBA, width, 2.5 * width, 6.0 * width)
             self.thrust_paths.append(f"{path}/arrow")
         add_arrow(meshcat, CURRENT_ARROW, CURRENT_RGBA, 0.022 if self.planar else 0.012, 0.055 if self.planar else 0.03)
 
@@ -123,9 +161,10 @@ class Scene:
         meshcat.SetProperty("/Background", "bottom_color", WATER_BOTTOM)
         meshcat.SetProperty("/Grid", "visible", False)
         meshcat.SetProperty("/Axes", "visible", False)
-        p_WBo0 = self.plant.EvalBodyPoseInWorld(self.plant_context, self.plant.GetBodyByName(self.layout.vehicle_body)).translation()
+        p_WBo0 = self.plant.EvalBodyPoseInWorld(self.plant_context, vehicle).translation()
         tool0 = self.tool.CalcPoseInWorld(self.plant_context).translation() if self.tool is not None else p_WBo0
-        heights = [p_WBo0[2], tool0[2]] + [float(np.min(a[:, 2])) for a in (p_WBo, p_WT) if a is not None and a.shape[1] == 3]
+        runs = [a for a in (p_WBo, p_WT) if a is not None and np.shape(a)[1] == 3]
+        heights = [p_WBo0[2], tool0[2]] + [float(np.min(a[:, 2])) for a in runs]
         self.seabed_z = float(np.floor(min(heights))) - SEABED_CLEARANCE
         centre = np.round(tool0 if self.planar else p_WBo0)
         meshcat.SetObject(f"{SEABED}/sand", Box(60.0, 60.0, 0.02), rgba(SEABED_RGBA))  # its edge lies beyond the fog
@@ -134,12 +173,12 @@ class Scene:
         meshcat.SetLineSegments(f"{SEABED}/grid", start, end, 1.0, rgba(SEABED_GRID_RGBA))
         if self.planar:
             # The hull's shadow on the seabed: a depth cue that costs the recording nothing.
-            body = self.plant.GetBodyByName(self.layout.vehicle_body)
-            body_path = f"/drake/{params.prefix}/{self.plant.GetModelInstanceName(body.model_instance())}/{body.name()}"
-            meshcat.SetObject(f"{body_path}/shadow", Box(0.85, 0.3, 0.005), rgba(SHADOW_RGBA))
-            meshcat.SetTransform(f"{body_path}/shadow", RigidTransform([0.0, 0.0, self.seabed_z + 0.02]))
+            meshcat.SetObject(f"{self.vehicle_path}/shadow", Box(0.85, 0.3, 0.005), rgba(SHADOW_RGBA))
+            meshcat.SetTransform(f"{self.vehicle_path}/shadow", RigidTransform([0.0, 0.0, self.seabed_z + 0.02]))
 
         self.has_desired = desired is not None
+        self.pose = self.has_desired and np.shape(desired)[1] == 6 and self.tool is not None
+        everything = [p_WBo0[None, :], tool0[None, :]] + runs
         if self.has_desired:
             desired = np.asarray(desired, dtype=float)
             if self.planar:
@@ -152,11 +191,64 @@ class Scene:
                 meshcat.SetObject(f"{DESIRED_POINT}/stem", Cylinder(0.006, PIN_HEIGHT), rgba(DESIRED_POINT_RGBA))
                 meshcat.SetTransform(f"{DESIRED_POINT}/stem", RigidTransform([0.0, 0.0, 0.5 * PIN_HEIGHT]))
             else:
-                meshcat.SetLine(DESIRED_PATH, desired[:, :3].T, 6.0, rgba(DESIRED_RGBA))
-                meshcat.SetObject(DESIRED_POINT, Sphere(0.02), rgba(DESIRED_POINT_RGBA))
-        target = np.array([0.5 * (p_WBo0[0] + tool0[0]), 0.5 * (p_WBo0[1] + tool0[1]), 0.0]) if self.planar else p_WBo0
-        meshcat.SetCameraPose(target + np.array(CAMERA_OFFSET["planar" if self.planar else "floating"]), target)
+                self._desired_3d(desired[:, :3])
+                everything.append(desired[:, :3])
+        if self.pose:
+            # The desired orientation is the tool's at the start, held (control/pose_reference.py).
+            self.R_WD = self.tool.CalcPoseInWorld(self.plant_context).rotation()
+            add_triad(meshcat, DESIRED_FRAME, TRIAD_SIZES * self.size, 0.012 * self.size, opacity=0.5)
+            meshcat.SetTransform(DESIRED_FRAME, RigidTransform(self.R_WD, desired[0, :3]))
+            tool_body = self.tool.body()
+            frame_path = f"{self._body_path(params.prefix, tool_body)}/tool frame (triad)"
+            add_triad(meshcat, frame_path, TRIAD_SIZES * self.size, 0.008 * self.size)
+            meshcat.SetTransform(frame_path, self.tool.GetFixedPoseInBodyFrame())
+        if self.planar:
+            target = np.array([0.5 * (p_WBo0[0] + tool0[0]), 0.5 * (p_WBo0[1] + tool0[1]), 0.0])
+            offset = np.array(CAMERA_OFFSET["planar"])
+        else:
+            target, offset = p_WBo0, self.size * np.array(CAMERA_OFFSET["floating"])
+        meshcat.SetCameraPose(target + offset, target)
+        self.camera = {"path": [part for part in self.vehicle_path.split("/") if part], "follow": True,
+                       **self._whole_view(np.vstack(everything), offset)}
         self.show(0.0, self.q0, np.zeros(len(self.thrust_paths)), np.zeros(3), desired[0] if self.has_desired else None)
+
+    def thrust_newtons_per_m(self) -> float:
+        return 1.0 / self.thrust_m_per_n
+
+    def _body_path(self, prefix, body) -> str:
+        """The Meshcat path of a body's frame (MeshcatVisualizer's naming), checked to exist."""
+        path = f"/drake/{prefix}/{self.plant.GetModelInstanceName(body.model_instance())}/{body.name()}"
+        if not self.meshcat.HasPath(path):
+            raise RuntimeError(f"Meshcat has no frame {path} for the arrows and frames on it")
+        return path
+
+    def _desired_3d(self, desired):
+        """The desired path as a wide translucent tube, its shadow on the seabed and drop lines."""
+        from pydrake.geometry import Sphere
+
+        meshcat = self.meshcat
+        pipe = tube(desired, DESIRED_TUBE_SIZES * self.size)
+        if pipe is not None:
+            meshcat.SetTriangleMesh(f"{DESIRED_PATH}/tube", *pipe, rgba(DESIRED_TUBE_RGBA))
+        shadow = ribbon(desired[:, :2], 2 * DESIRED_TUBE_SIZES * self.size, self.seabed_z + 0.025)
+        if shadow is not None:
+            meshcat.SetTriangleMesh(f"{DESIRED_SHADOW}/shadow", *shadow, rgba(SHADOW_RGBA))
+        drops = desired[::max(1, int(round(DROP_EVERY_S / 0.05)))] if len(desired) > 1 else desired
+        floor = drops.copy()
+        floor[:, 2] = self.seabed_z + 0.03
+        meshcat.SetLineSegments(f"{DESIRED_SHADOW}/drops", drops.T, floor.T, 1.0, rgba(DROP_RGBA))
+        meshcat.SetObject(DESIRED_POINT, Sphere(0.05 * self.size), rgba(DESIRED_POINT_RGBA))
+
+    def _whole_view(self, points, offset) -> dict:
+        """A fixed camera that frames every point, looking from the start view's direction."""
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        centre = 0.5 * (lo + hi)
+        if self.planar:
+            centre[2] = 0.0
+        radius = max(0.5 * float(np.linalg.norm(hi - lo)), self.size)
+        distance = 1.15 * radius / math.tan(math.radians(0.5 * CAMERA_FOV_DEG))
+        direction = offset / np.linalg.norm(offset)
+        return {"target": [float(x) for x in centre], "camera": [float(x) for x in centre + distance * direction]}
 
     def tool_point(self, q) -> np.ndarray:
         """p_WT at positions q (the vehicle origin without a tool frame)."""
@@ -164,6 +256,10 @@ class Scene:
         if self.tool is None:
             return self.plant.EvalBodyPoseInWorld(self.plant_context, self.plant.GetBodyByName(self.layout.vehicle_body)).translation()
         return self.tool.CalcPoseInWorld(self.plant_context).translation()
+
+    def vehicle_position(self) -> np.ndarray:
+        """p_WBo at the positions last shown."""
+        return self.plant.EvalBodyPoseInWorld(self.plant_context, self.plant.GetBodyByName(self.layout.vehicle_body)).translation()
 
     def show(self, t, q, thrust, current, desired=None, keys: Keys | None = None):
         """Poses everything at time t: live, or, with `keys`, into Meshcat's animation
@@ -175,13 +271,13 @@ class Scene:
         self.context.SetTime(float(t))
         self.plant.SetPositions(self.plant_context, q)
         self.diagram.ForcedPublish(self.context)
-        p_WBo = self.plant.EvalBodyPoseInWorld(self.plant_context, self.plant.GetBodyByName(self.layout.vehicle_body)).translation()
+        p_WBo = self.vehicle_position()
         current = np.asarray(current, dtype=float)
         speed = float(np.linalg.norm(current))
         R = RotationMatrix(frame_with_z_along(current)) if speed > 1e-12 else RotationMatrix()
         where = [float(p_WBo[0]), float(p_WBo[1]), float(p_WBo[2]) + CURRENT_ABOVE]
-        scales = [(p, self.thrust_m_per_n * f) for p, f in zip(self.thrust_paths, thrust)]
-        scales.append((f"{CURRENT_ARROW}/arrow", CURRENT_M_PER_MPS * speed))
+        arrows = [(path, thrust_arrow_pose(self.thrust_m_per_n * f, self.thrust_offset)) for path, f in zip(self.thrust_paths, thrust)]
+        current_scale = CURRENT_M_PER_MPS * speed
         point = None
         if self.has_desired and desired is not None:
             point = [float(desired[0]), float(desired[1]), DESIRED_Z if self.planar else float(desired[2])]
@@ -189,29 +285,44 @@ class Scene:
             t = float(t)
             keys.set(CURRENT_ARROW, "position", where, t)
             keys.set(CURRENT_ARROW, "quaternion", three_quaternion(R), t)
+            keys.set(f"{CURRENT_ARROW}/arrow", "scale", [1.0, 1.0, current_scale], t)
             if point is not None:
                 keys.set(DESIRED_POINT, "position", point, t)
-            for path, s in scales:
-                keys.set(path, "scale", [1.0, 1.0, s], t)
+                if self.pose:
+                    keys.set(DESIRED_FRAME, "position", point, t)
+            for path, (position, shaft, head, head_scale) in arrows:
+                keys.set(path, "position", position, t)
+                keys.set(f"{path}/shaft", "scale", shaft, t)
+                keys.set(f"{path}/head", "position", head, t)
+                keys.set(f"{path}/head", "scale", head_scale, t)
             return
         # Live: Meshcat's "position"/"scale" properties would replace three.js's vectors in
         # the browser; transforms (a 4x4 one carries a scale) are safe.
         meshcat = self.meshcat
         meshcat.SetTransform(CURRENT_ARROW, RigidTransform(R, where))
+        meshcat.SetTransform(f"{CURRENT_ARROW}/arrow", np.diag([1.0, 1.0, max(current_scale, HIDDEN), 1.0]))
         if point is not None:
             meshcat.SetTransform(DESIRED_POINT, RigidTransform(point))
-        for path, s in scales:
-            meshcat.SetTransform(path, np.diag([1.0, 1.0, s if abs(s) > 1e-6 else 1e-6, 1.0]))
+            if self.pose:
+                meshcat.SetTransform(DESIRED_FRAME, RigidTransform(self.R_WD, point))
+        for path, (position, shaft, head, head_scale) in arrows:
+            meshcat.SetTransform(path, RigidTransform(position))
+            meshcat.SetTransform(f"{path}/shaft", np.diag([*shaft, 1.0]))
+            matrix = np.diag([*head_scale, 1.0])
+            matrix[:3, 3] = head
+            meshcat.SetTransform(f"{path}/head", matrix)
 
     def trace_piece(self, root, name, points, color):
-        """One piece of a travelled path: a narrow strip in a planar run, a line in 3-D."""
+        """One piece of a travelled path: a narrow strip in a planar run, a thin tube in 3-D."""
         points = np.asarray(points, dtype=float)
         if self.planar:
             strip = ribbon(points[:, :2], ACTUAL_WIDTH, ACTUAL_Z)
             if strip is not None:
                 self.meshcat.SetTriangleMesh(f"{root}/{name}", *strip, rgba(color))
         elif len(points) >= 2:
-            self.meshcat.SetLine(f"{root}/{name}", points.T, 2.0, rgba(color))
+            pipe = tube(points, TRACE_TUBE_SIZES * self.size, sides=6)
+            if pipe is not None:
+                self.meshcat.SetTriangleMesh(f"{root}/{name}", *pipe, rgba(color))
 
 
 def _traces(scene: Scene, series):
@@ -249,15 +360,23 @@ def _legend(scenario, controller, series, scene) -> str:
         rows.append(f'<div class="row">{swatch}<span>{text}</span></div>')
 
     if scene.has_desired:
-        row('<i class="band"></i>' if scene.planar else '<i class="line desired"></i>', "desired tool path")
-        row('<i class="dot"></i>', "desired point now" + (" (green pin)" if scene.planar else " (green ball)"))
+        if scene.planar:
+            row('<i class="band"></i>', "desired tool path")
+            row('<i class="dot"></i>', "desired point now (green pin)")
+        else:
+            row('<i class="tube"></i>', "desired tool path (translucent tube)")
+            row('<i class="shadow"></i>', "its shadow on the seabed, with drop lines every 5 s (depth)")
+            row('<i class="dot"></i>', "desired point now (green ball)")
+    if scene.pose:
+        row('<i class="triad"></i>', "tool frame (x red, y green, z blue); faint: the desired one (held)")
     if "p_WT" in series:
         row('<i class="line"></i>', f"tool path ({html.escape(scenario.model.tool_frame)}), drawn as travelled")
     if not scene.planar:
         row('<i class="line vehicle"></i>', "vehicle origin's path")
     n = len(scenario.thrusters.units)
     if n:
-        row('<i class="arrow thrust"></i>', f"thrust of each of the {n} thrusters, along its axis (1 m = {1 / scene.thrust_m_per_n:.3g} N)")
+        row('<i class="arrow thrust"></i>', f"thrust of each of the {n} thrusters, along its axis, from beyond it "
+                                            f"(1 m = {scene.thrust_newtons_per_m():.3g} N)")
     speed = float(np.max(np.linalg.norm(np.asarray(series["current"]), axis=1)))
     row('<i class="arrow current"></i>', f"ocean current (1 m = {1 / CURRENT_M_PER_MPS:g} m/s; up to {speed:.2f} m/s here)")
     row('<i class="grid"></i>', f"seabed at z = {scene.seabed_z:g} m, 1 m grid")
@@ -271,10 +390,11 @@ def recording_html(scenario, controller: str, series, meshcat=None, scene: Scene
     meshcat: a live view's server (it then shows the replay too); scene: a live view's
     scene (reused); a silent server otherwise."""
     if scene is None:
-        scene = Scene(meshcat or start_meshcat(), scenario, series.get("ee_desired"), series["p_WBo"], series.get("p_WT"))
+        peak = float(np.max(np.abs(series["thrust"]))) if "thrust" in series and np.size(series["thrust"]) else None
+        scene = Scene(meshcat or start_meshcat(), scenario, series.get("ee_desired"), series["p_WBo"], series.get("p_WT"), peak)
     record_replay(scene, series)
     title = f"auvms {controller} on {scenario.name}: desired path green, tool red, thrust orange, current cyan"
-    return page(scene.meshcat.StaticHtml(), title, _legend(scenario, controller, series, scene))
+    return page(scene.meshcat.StaticHtml(), title, _legend(scenario, controller, series, scene), scene.camera)
 
 
 class LiveView:
@@ -309,6 +429,7 @@ class LiveView:
         state = {"next": 0.0, "wall": -math.inf, "piece": 0, "piece_start": 0.0}
         trace = []
         scene = self.scene
+        camera = LiveCamera(self.meshcat, scene)
         no_thrust = np.zeros(0)
 
         def step(context):
@@ -328,6 +449,7 @@ class LiveView:
             point = trajectory.floats(t)[:3] if trajectory is not None else None
             thrust = thrust_port.Eval(contexts[2]) if thrust_port is not None else no_thrust
             scene.show(t, q, thrust, current_port.Eval(contexts[1]), point)
+            camera.update(scene.vehicle_position())
             self.meshcat.SetSimulationTime(t)
             self.frames += 1
             if t - state["piece_start"] >= 0.5 and len(trace) >= 2:
@@ -339,4 +461,39 @@ class LiveView:
         return step
 
 
-__all__ = ["Scene", "record_replay", "recording_html", "LiveView", "start_meshcat"]
+class LiveCamera:
+    """The live view's camera: it follows the vehicle (the target moves LIVE_FOLLOW_SHARE of
+    the way each frame, the camera with it) until the Meshcat button (or the C key) switches
+    it to the fixed view of the whole run, and back."""
+
+    BUTTON = "Camera: follow the vehicle / the whole run"
+
+    def __init__(self, meshcat, scene):
+        self.meshcat, self.scene = meshcat, scene
+        self.target = None
+        self.offset = None
+        meshcat.AddButton(self.BUTTON, "KeyC")
+        self.clicks = meshcat.GetButtonClicks(self.BUTTON)
+
+    def following(self) -> bool:
+        clicks = self.meshcat.GetButtonClicks(self.BUTTON)
+        if clicks != self.clicks:
+            self.clicks = clicks
+            if clicks % 2:
+                view = self.scene.camera
+                self.meshcat.SetCameraPose(view["camera"], view["target"])
+        return clicks % 2 == 0
+
+    def update(self, p_WBo):
+        if not self.following():
+            return
+        if self.target is None:
+            offset = CAMERA_OFFSET["planar"] if self.scene.planar else self.scene.size * np.array(CAMERA_OFFSET["floating"])
+            self.target, self.offset = np.array(p_WBo, dtype=float), np.asarray(offset, dtype=float)
+        self.target += LIVE_FOLLOW_SHARE * (np.asarray(p_WBo) - self.target)
+        self.meshcat.SetCameraPose(self.target + self.offset, self.target)
+
+
+LIVE_FOLLOW_SHARE = 0.25  # of the way to the vehicle per live frame (at most LIVE_FPS a second)
+
+__all__ = ["Scene", "record_replay", "recording_html", "LiveView", "LiveCamera", "start_meshcat", "vehicle_size"]
