@@ -54,7 +54,7 @@ def _disturbance_mean(t0, t1):
 def _paper_reconstruction_model(*overrides):
     """The general nominal task model that reconstructs the paper's runs (with_true_disturbance's)."""
     sim = build_simulation(apply_overrides(load_scenario("paper"), list(overrides)), controller="proposed")
-    return reconstruction_model(sim)
+    return reconstruction_model(sim, fast=False)
 
 
 def test_reconstruction_recovers_a_known_disturbance_of_the_nominal_model(rng):
@@ -148,6 +148,19 @@ def test_reconstruction_in_a_simulation_is_the_injected_end_effector_force(paths
     # What remains: the plant integrator's error and the body wrench held in the hull's
     # frame while it turns. One sample of misalignment would leave ~0.5 N.
     assert err.max() < 0.03 and np.sqrt(np.mean(err**2)) < 3e-3, (err.max(), np.sqrt(np.mean(err**2)))
+
+
+def test_the_planar_fast_reconstruction_is_the_general_one():
+    """On the paper's run (every effect, 20 % model error), the reconstruction on the planar
+    fast path's closed-form terms equals the one on the general task model."""
+    scenario = apply_overrides(load_scenario("paper"), ["duration=6"])
+    sim, series = run(scenario, controller="proposed")
+    args = (series["t"], series["q"], series["v"], series["tau_ct"])
+    fast = reconstruct(*args, reconstruction_model(sim))
+    general = reconstruct(*args, reconstruction_model(sim, fast=False))
+    assert type(reconstruction_model(sim)).__name__ == "NominalModel"
+    np.testing.assert_allclose(fast, general, rtol=0, atol=1e-7 * np.abs(general).max())
+    assert np.abs(general).max() > 1.0  # a real disturbance, not zeros
 
 
 def test_reconstruction_of_a_3d_run_with_nothing_unknown_is_zero():
@@ -369,3 +382,18 @@ def test_roll_pitch_yaw_of_many_rotations_is_drakes():
     R = np.array([RollPitchYaw(a).ToRotationMatrix().matrix() for a in angles])
     np.testing.assert_allclose(roll_pitch_yaw(R), [RollPitchYaw(a).vector() for a in angles], atol=1e-12)
     np.testing.assert_allclose(roll_pitch_yaw(R), angles, atol=1e-12)
+
+
+def test_figures_drawn_by_the_workers_are_the_ones_drawn_here(controlled_run, tmp_path):
+    """`auvms run` draws its figures in worker processes (report/figure_workers.py): each PNG
+    is byte for byte the one the same functions draw in this process from the written series."""
+    from auvms_drake.report.figures import run_figure_names
+
+    data = np.load(controlled_run / "timeseries.npz")
+    series = {k: data[k] for k in data.files}
+    scenario = load_scenario(str(controlled_run / "scenario.yaml"))
+    names = run_figure_names(series)
+    assert len(names) >= 9
+    run_figures(series, tmp_path, "nl-pid", f"{scenario.name}, nl-pid", scenario)
+    for name in names:
+        assert (tmp_path / name).read_bytes() == (controlled_run / name).read_bytes(), name

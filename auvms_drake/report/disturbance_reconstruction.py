@@ -55,8 +55,14 @@ def _checked_log(t, q, v, tau_ct):
 def reconstruct(t, q, v, tau_ct, model) -> np.ndarray:
     """tau_dis (one row per sample, the held-signal layout of the module docstring) of a run:
     t (n,), q (n, nq) and v (n, nv) the true state logged every control period, tau_ct (n, m)
-    the logged command; model the general task model. mu'_k = J(q_k) v_k, and Lambda^, eta^ at
-    the interval's mid state, whose quaternions are renormalised."""
+    the logged command; model the general task model, or the planar fast path's NominalModel
+    (its closed-form terms, equal to the general model's to 1e-9 per sample; 20x faster).
+    mu'_k = J(q_k) v_k, and Lambda^, eta^ at the interval's mid state, whose quaternions are
+    renormalised."""
+    from auvms_drake.planar.task_space import NominalModel
+
+    if isinstance(model, NominalModel):
+        return _reconstruct_planar(t, q, v, tau_ct, model)
     t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
     n = len(t)
     integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
@@ -76,13 +82,32 @@ def reconstruct(t, q, v, tau_ct, model) -> np.ndarray:
     return out
 
 
-def reconstruction_model(sim):
-    """The general task model of a run's controller (built for the scenario when the run used
-    the planar fast path, whose model it equals to 1e-9 per sample)."""
+def _reconstruct_planar(t, q, v, tau_ct, model) -> np.ndarray:
+    """reconstruct on the planar fast path's closed-form task terms (planar/task_space.py)."""
+    from auvms_drake.planar.task_space import _end_effector_rows, task_terms
+
+    t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
+    zero = (0.0, 0.0, 0.0)  # the posture gains do not enter Lambda^, eta^, mu'
+    rows = [_end_effector_rows(qk, vk, model.params) for qk, vk in zip(q.tolist(), v.tolist())]  # (mu, J rows, Jdot v)
+    mu_dot = np.array([[np.dot(j0, vk), np.dot(j1, vk)] for (_, j0, j1, _), vk in zip(rows, v)])  # mu' = J v
+    q_mid, v_mid = (0.5 * (q[1:] + q[:-1])).tolist(), (0.5 * (v[1:] + v[:-1])).tolist()
+    out = np.empty((len(t), tau_ct.shape[1]))
+    for k in range(len(t) - 1):
+        terms = task_terms(model, q_mid[k], v_mid[k], zero, zero, zero)
+        out[k + 1] = terms.Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + terms.eta - tau_ct[k + 1]
+    out[0] = out[1]
+    return out
+
+
+def reconstruction_model(sim, fast: bool = True):
+    """The task model of a run's controller: the general one, or on the planar fast path its
+    closed-form NominalModel (equal to the general one to 1e-9 per sample; fast=False: the
+    general model of the same scenario instead)."""
     from auvms_drake.control.general_task import GeneralTaskModel
+    from auvms_drake.planar.task_space import NominalModel
 
     model = sim.control.model
-    if isinstance(model, GeneralTaskModel):
+    if isinstance(model, GeneralTaskModel) or (fast and isinstance(model, NominalModel)):
         return model
     from auvms_drake.simulation.controller import general_task_model
 

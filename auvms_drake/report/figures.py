@@ -97,6 +97,7 @@ RUN_FIGURES = (
     ("fig_estimator.png", lambda s: "ee_desired" in s and "tau_dis" in s, _estimator),
 )
 _DRAW = {name: draw for name, _, draw in RUN_FIGURES}
+ESTIMATOR_FIGURE = "fig_estimator.png"  # the one that needs the reconstructed true disturbance
 
 
 def run_figure_names(series) -> list[str]:
@@ -141,4 +142,4 @@ def overlay_figures(runs: dict, directory, title: str, scenario=None) -> list[pa
     return written
 
 
-__all__ = ["run_figures", "overlay_figures", "run_figure_names", "draw_run_figures", "RUN_FIGURES"]
+__all__ = ["run_figures", "overlay_figures", "run_figure_names", "draw_run_figures", "RUN_FIGURES", "ESTIMATOR_FIGURE"]

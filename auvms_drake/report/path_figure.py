@@ -11,7 +11,7 @@ from __future__ import annotations
 import matplotlib.patches
 import numpy as np
 
-from auvms_drake.report.plotting import BOLD, MM, WINDOW, color_of, faint, fixed_layout, legend_below, moving_rms, plt
+from auvms_drake.report.plotting import BOLD, MM, WINDOW, color_of, faint, fixed_layout, legend_below, moving_rms, plot, plt
 
 
 # ---------------------------------------------------------------- path geometry
@@ -121,12 +121,15 @@ def path_figure(t, desired, paths: dict, title: str, after: float = 5.0, vehicle
     dev_ax = fig.add_subplot(grid_spec[1, :])
     deviations = {name: path_deviation(desired, ee) for name, ee in paths.items()}
     names = "xyz"
+    # The whole paths at metres: every few samples are as many as the view resolves (the zoom
+    # below draws every sample).
+    step = max(1, len(desired) // 3000)
     for ax, (i, j, label) in zip(view_axes, views):
         if vehicle is not None:
-            ax.plot(vehicle[:, i], vehicle[:, j], color="tab:purple", lw=0.9, alpha=0.6, label="vehicle origin Bo")
+            ax.plot(vehicle[::step, i], vehicle[::step, j], color="tab:purple", lw=0.9, alpha=0.6, label="vehicle origin Bo")
         for name, ee in paths.items():
-            ax.plot(ee[:, i], ee[:, j], color=color_of(name), lw=1.6, label=name, zorder=3)
-        ax.plot(desired[:, i], desired[:, j], "k--", lw=0.9, label="desired", zorder=5)
+            ax.plot(ee[::step, i], ee[::step, j], color=color_of(name), lw=1.6, label=name, zorder=3)
+        ax.plot(desired[::step, i], desired[::step, j], "k--", lw=0.9, label="desired", zorder=5)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel(f"{names[i]} (m)")
         ax.set_ylabel(f"{names[j]} (m)")
@@ -149,7 +152,7 @@ def path_figure(t, desired, paths: dict, title: str, after: float = 5.0, vehicle
 
     for name, (d, s) in deviations.items():
         if len(paths) == 1:
-            dev_ax.plot(s, MM * d, color=color_of(name), lw=0.7, label=name)
+            plot(dev_ax, s, MM * d, color=color_of(name), lw=0.7, label=name)
         else:  # several: the samples faint, their RMS over WINDOW (of time) in bold
             faint(dev_ax, s, MM * d, color_of(name))
             dev_ax.plot(s, MM * moving_rms(t, d, WINDOW), color=color_of(name), label=name, **BOLD)

@@ -93,6 +93,28 @@ def rate_rms(t, x, window: float = WINDOW) -> np.ndarray:
     return moving_rms(t, rate, window)
 
 
+def at_pixels(x, y, buckets: int = 1600):
+    """(x, y) thinned to what a line of `buckets` pixel columns shows: per run of consecutive
+    samples its first, lowest, highest and last sample, in time order (the M4 reduction: the
+    drawn line is the same at that resolution). Short series are returned as they are."""
+    x, y = np.asarray(x), np.asarray(y)
+    k = len(x) // buckets
+    if k < 5:
+        return x, y
+    n = (len(x) // k) * k
+    xs, ys = x[:n].reshape(-1, k), y[:n].reshape(-1, k)
+    rows = np.arange(len(xs))
+    lo, hi = np.argmin(ys, axis=1), np.argmax(ys, axis=1)
+    picks = np.sort(np.stack([np.zeros_like(lo), lo, hi, np.full_like(lo, k - 1)], axis=1), axis=1)
+    keep_x, keep_y = xs[rows[:, None], picks].ravel(), ys[rows[:, None], picks].ravel()
+    return np.concatenate([keep_x, x[n:]]), np.concatenate([keep_y, y[n:]])
+
+
+def plot(ax, x, y, *args, **kw):
+    """ax.plot of a long series, thinned to the pixels it covers (at_pixels)."""
+    return ax.plot(*at_pixels(x, y), *args, **kw)
+
+
 def faint(ax, x, y, color, alpha=0.25, buckets=1500):
     """The samples of a noisy signal, faint: the band between their min and max over
     runs of consecutive samples (as the samples themselves look at this resolution, at a

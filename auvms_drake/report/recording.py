@@ -70,7 +70,7 @@ DESIRED_Z, ACTUAL_Z = -0.01, 0.01
 DESIRED_WIDTH, ACTUAL_WIDTH = 0.07, 0.02
 # A 3-D run's paths: tube radii, in vehicle sizes.
 DESIRED_TUBE_SIZES, TRACE_TUBE_SIZES = 0.035, 0.01
-DROP_EVERY_S = 5.0  # a drop line from the desired path to the seabed every this many seconds
+DROP_EVERY_M = 0.3  # a drop line from the desired path to the seabed every this many metres along it
 TRIAD_SIZES = 0.3  # a tool frame's axes, in vehicle sizes
 PIN_HEIGHT = 0.18  # m, the planar desired point's marker
 PLANAR_ARROW_Z = 0.2  # planar thrust arrows above the hull's centre plane (above its top)
@@ -233,7 +233,8 @@ class Scene:
         shadow = ribbon(desired[:, :2], 2 * DESIRED_TUBE_SIZES * self.size, self.seabed_z + 0.025)
         if shadow is not None:
             meshcat.SetTriangleMesh(f"{DESIRED_SHADOW}/shadow", *shadow, rgba(SHADOW_RGBA))
-        drops = desired[::max(1, int(round(DROP_EVERY_S / 0.05)))] if len(desired) > 1 else desired
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(desired, axis=0), axis=1))])
+        drops = desired[np.unique(np.searchsorted(arc, np.arange(0.0, arc[-1] + 1e-9, DROP_EVERY_M)))]
         floor = drops.copy()
         floor[:, 2] = self.seabed_z + 0.03
         meshcat.SetLineSegments(f"{DESIRED_SHADOW}/drops", drops.T, floor.T, 1.0, rgba(DROP_RGBA))
@@ -246,7 +247,7 @@ class Scene:
         if self.planar:
             centre[2] = 0.0
         radius = max(0.5 * float(np.linalg.norm(hi - lo)), self.size)
-        distance = 1.15 * radius / math.tan(math.radians(0.5 * CAMERA_FOV_DEG))
+        distance = 1.8 * radius / math.tan(math.radians(0.5 * CAMERA_FOV_DEG))  # a margin around the run
         direction = offset / np.linalg.norm(offset)
         return {"target": [float(x) for x in centre], "camera": [float(x) for x in centre + distance * direction]}
 
@@ -365,7 +366,7 @@ def _legend(scenario, controller, series, scene) -> str:
             row('<i class="dot"></i>', "desired point now (green pin)")
         else:
             row('<i class="tube"></i>', "desired tool path (translucent tube)")
-            row('<i class="shadow"></i>', "its shadow on the seabed, with drop lines every 5 s (depth)")
+            row('<i class="shadow"></i>', f"its shadow on the seabed, with drop lines every {DROP_EVERY_M:g} m (depth)")
             row('<i class="dot"></i>', "desired point now (green ball)")
     if scene.pose:
         row('<i class="triad"></i>', "tool frame (x red, y green, z blue); faint: the desired one (held)")

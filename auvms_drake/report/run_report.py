@@ -34,17 +34,23 @@ def write_run(directory, sim, series, metrics, record: bool = True, live=None, w
     report/figure_workers.FigureWorkers that draws the figures meanwhile (None: drawn here,
     last). Graphviz renders the graphs in the background too."""
     from auvms_drake.report.diagram_graph import start_graphs
-    from auvms_drake.report.figures import run_figure_names, run_figures, torque_limits
+    from auvms_drake.report.figures import ESTIMATOR_FIGURE, run_figure_names, run_figures, torque_limits
 
     directory = pathlib.Path(directory)
     scenario = sim.scenario
-    series = with_true_disturbance(sim, series)
     controller = metrics["controller"]
     title = f"{scenario.name}, {'open loop' if controller == 'none' else controller}"
-    drawing = None
+    limits = torque_limits(scenario)
+    drawings = []
     if workers is not None:
-        drawing = workers.draw(series, run_figure_names(series), directory, controller, title, torque_limits(scenario))
+        # Every figure but the estimator's needs only the logged series: drawn while the
+        # true disturbance is reconstructed here.
+        first = [n for n in run_figure_names(series) if n != ESTIMATOR_FIGURE]
+        drawings.append(workers.draw(series, first, directory, controller, title, limits))
     graphs = start_graphs(sim.diagram, directory, sim.control.diagram if sim.control is not None else None)
+    series = with_true_disturbance(sim, series)
+    if workers is not None and ESTIMATOR_FIGURE in run_figure_names(series):
+        drawings.append(workers.draw(series, [ESTIMATOR_FIGURE], directory, controller, title, limits))
     write_timeseries(directory, series)
     write_json(directory / "metrics.json", {**metrics, "units": metric_units(metrics, series)})
     (directory / "scenario.yaml").write_text(dump_scenario(scenario))
@@ -53,9 +59,9 @@ def write_run(directory, sim, series, metrics, record: bool = True, live=None, w
 
         scene = live.scene if live is not None else None
         (directory / "recording.html").write_text(recording_html(scenario, controller, series, scene=scene))
-    if drawing is None:
+    if workers is None:
         run_figures(series, directory, controller, title, scenario)
-    else:
+    for drawing in drawings:
         drawing.result()
     _, has_dot = graphs.wait()
     return has_dot

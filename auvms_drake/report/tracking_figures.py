@@ -11,7 +11,7 @@ import numpy as np
 from auvms_drake.control.task_axes import error_unit, force_unit, is_rotational
 from auvms_drake.report.plotting import (
     BOLD, MM, SMOOTH, WINDOW, color_of, faint, fixed_layout, legend_below, log_bottom, moving_mean, moving_rms, plt,
-    positive, rate_rms, scale_for, strings,
+    plot, positive, rate_rms, scale_for, strings,
 )
 
 
@@ -31,14 +31,14 @@ def control_input_figure(runs: dict, title: str):
         t, c = s["t"], color_of(name)
         norm = np.linalg.norm(s["tau_ct"][:, forces], axis=1)
         faint(axes[0], t, norm, c)
-        axes[0].plot(t, moving_rms(t, norm, WINDOW), color=c, label=name, **BOLD)
+        plot(axes[0], t, moving_rms(t, norm, WINDOW), color=c, label=name, **BOLD)
         late = t >= min(5.0, t[-1])
         for k, key in ((1, "tau_ct"), (2, "thrust")):
             if key not in s:
                 continue
             rough = rate_rms(t, s[key][:, forces] if key == "tau_ct" else s[key])
             roughness[k].append(rough)
-            axes[k].plot(t, rough, color=c, label=name, **BOLD)
+            plot(axes[k], t, rough, color=c, label=name, **BOLD)
             axes[k].plot([], [], " ", label=f"  {name}: mean {np.mean(rough[late]):.3g} N/s after 5 s")
     skip = int(np.searchsorted(next(iter(runs.values()))["t"], 1.0))  # the first second starts from rest
     for k in (1, 2):
@@ -149,9 +149,9 @@ def estimator_figure(series, label: str, title: str):
     for k, axis in enumerate(names):
         ax = axes[k]
         faint(ax, t, true[:, k], "0.5", alpha=0.3)
-        ax.plot(t, smooth[:, k], color="k", lw=1.1,
+        plot(ax, t, smooth[:, k], color="k", lw=1.1,
                 label=f"true tau_dis (reconstructed; faint: 100 Hz, bold: mean over {SMOOTH:g} s)")
-        ax.plot(t, est[:, k], color=color_of(label) or "tab:blue", lw=1.1, label=f"estimate tau^_dis ({label})")
+        plot(ax, t, est[:, k], color=color_of(label) or "tab:blue", lw=1.1, label=f"estimate tau^_dis ({label})")
         both = np.concatenate([smooth[late, k], est[late, k]])
         lo, hi = np.min(both), np.max(both)
         pad = 0.3 * (hi - lo)
@@ -160,7 +160,7 @@ def estimator_figure(series, label: str, title: str):
         ax.grid(True, alpha=0.3)
         err = moving_rms(t, smooth[:, k] - est[:, k], WINDOW)
         errors.append(err)
-        axes[-1].plot(t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink", "tab:gray")[k])
+        plot(axes[-1], t, err, label=f"{axis}", lw=1.2, color=("tab:purple", "tab:brown", "tab:olive", "tab:cyan", "tab:pink", "tab:gray")[k])
         u = force_unit(axis)
         ax.set_title(f"{axis}: mean after 5 s: true {np.mean(true[late, k]):.3g} {u}, estimate {np.mean(est[late, k]):.3g} {u} "
                      f"(faint samples clipped to the view)", fontsize=9)
@@ -187,7 +187,7 @@ def estimator_error_figure(runs: dict, title: str):
                 continue
             err = moving_rms(s["t"], moving_mean(s["t"], s["tau_dis"][:, k], SMOOTH) - s["tau_dis_hat"][:, k], WINDOW)
             errors.append(err)
-            axes[k].plot(s["t"], err, color=color_of(name), label=name, **BOLD)
+            plot(axes[k], s["t"], err, color=color_of(name), label=name, **BOLD)
         axes[k].set_ylabel(f"RMS error {axis} ({force_unit(axis)})")
         axes[k].grid(True, which="both", alpha=0.3)
     for ax in axes:  # one scale for every axis, so they compare
@@ -210,11 +210,11 @@ def task_space_figure(series, label: str, title: str):
     late = t >= min(5.0, t[-1])
     for k, axis in enumerate(names):
         unit, big = ("rad", "mrad") if is_rotational(axis) else ("m", "mm")
-        ax[k, 0].plot(t, series["ee"][:, k], color=color_of(label), lw=1.6, label=label)
-        ax[k, 0].plot(t, series["ee_desired"][:, k], "k--", lw=0.9, label="desired")
+        plot(ax[k, 0], t, series["ee"][:, k], color=color_of(label), lw=1.6, label=label)
+        plot(ax[k, 0], t, series["ee_desired"][:, k], "k--", lw=0.9, label="desired")
         ax[k, 0].set_ylabel(f"{axis} ({unit})")
         e = MM * err[:, k]
-        ax[k, 1].plot(t, e, color=color_of(label), lw=0.8)
+        plot(ax[k, 1], t, e, color=color_of(label), lw=0.8)
         lim = 1.2 * np.max(np.abs(e[late]))
         if np.max(np.abs(e)) > lim > 0:
             ax[k, 1].set_ylim(-lim, lim)

@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from auvms_drake.report.plotting import (
-    LIMIT, SMOOTH, color_of, faint, fixed_layout, grid, legend_below, limit_lines, moving_mean, plt, strings,
+    LIMIT, SMOOTH, color_of, faint, fixed_layout, grid, legend_below, limit_lines, moving_mean, plot, plt, strings,
 )
 
 DEG = 180.0 / math.pi
@@ -65,10 +65,10 @@ def pose_figure(series, title):
     rpy = series["rpy_WB"].copy()
     rpy[:, 2] = np.unwrap(rpy[:, 2])  # yaw keeps turning; roll and pitch stay small
     for k, axis in enumerate(positions):
-        ax[k, 0].plot(t, series["p_WBo"][:, k], color="tab:blue", lw=1.0)
+        plot(ax[k, 0], t, series["p_WBo"][:, k], color="tab:blue", lw=1.0)
         ax[k, 0].set_ylabel(f"{axis}_W (m)")
     for k, (angle, i) in enumerate(angles):
-        ax[k, 1].plot(t, DEG * rpy[:, i], color="tab:purple", lw=1.0)
+        plot(ax[k, 1], t, DEG * rpy[:, i], color="tab:purple", lw=1.0)
         ax[k, 1].set_ylabel(f"{angle} (deg)")
     _hide_unused(ax, len(positions), len(angles))
     what = "heading (the planar base)" if planar else "attitude R_WB = Rz(yaw) Ry(pitch) Rx(roll)"
@@ -86,12 +86,12 @@ def body_velocity_figure(series, title):
     fig, ax = plt.subplots(rows, 2, figsize=(11, 2.3 * rows + 0.5), sharex=True, squeeze=False)
     current_B = np.einsum("nij,nj->ni", R_BW(series["rpy_WB"]), series["current"]) if "current" in series else None
     for k, name in enumerate(linear):
-        ax[k, 0].plot(t, nu[:, k], color="tab:blue", lw=1.0, label="vehicle (through the ground)")
+        plot(ax[k, 0], t, nu[:, k], color="tab:blue", lw=1.0, label="vehicle (through the ground)")
         if current_B is not None:
-            ax[k, 0].plot(t, current_B[:, k], color="tab:cyan", lw=0.9, ls="--", label="current, along B")
+            plot(ax[k, 0], t, current_B[:, k], color="tab:cyan", lw=0.9, ls="--", label="current, along B")
         ax[k, 0].set_ylabel(f"{name} (m/s)")
     for k, (name, i) in enumerate(angular):
-        ax[k, 1].plot(t, DEG * nu[:, i], color="tab:purple", lw=1.0)
+        plot(ax[k, 1], t, DEG * nu[:, i], color="tab:purple", lw=1.0)
         ax[k, 1].set_ylabel(f"{name} (deg/s)")
     _hide_unused(ax, len(linear), len(angular))
     ax[0, 0].legend(loc="best", fontsize=8, frameon=False)
@@ -105,7 +105,7 @@ def joints_figure(series, title):
     q_names, joint_names = strings(series, "q_names"), strings(series, "joint_q_names")
     fig, ax = plt.subplots(figsize=(11, 4))
     for name in joint_names:
-        ax.plot(t, DEG * series["q"][:, q_names.index(name)], lw=1.0, label=name)
+        plot(ax, t, DEG * series["q"][:, q_names.index(name)], lw=1.0, label=name)
     ax.set_ylabel("joint angle (deg)")
     ax.set_xlabel("t (s)")
     ax.legend(loc="upper left", bbox_to_anchor=(1.005, 1.0), frameon=False, fontsize=8)
@@ -150,10 +150,10 @@ def actuators_figure(runs: dict, title: str, torque_limits=None):
                 continue
             y = s[key][:, i]
             if len(runs) == 1:
-                ax.plot(s["t"], y, color=color_of(name) or "tab:orange", lw=0.8)  # the title names the one run
+                plot(ax, s["t"], y, color=color_of(name) or "tab:orange", lw=0.8)  # the title names the one run
             else:
                 faint(ax, s["t"], y, color_of(name))
-                ax.plot(s["t"], moving_mean(s["t"], y, SMOOTH), color=color_of(name), lw=1.1, label=name)
+                plot(ax, s["t"], moving_mean(s["t"], y, SMOOTH), color=color_of(name), lw=1.1, label=name)
             peaks.append(f"{name} {np.max(np.abs(y)):.3g}")
         up = max((np.max(s[key][:, i]) for s in runs.values() if key in s), default=0.0)
         down = max((-np.min(s[key][:, i]) for s in runs.values() if key in s), default=0.0)
@@ -179,7 +179,7 @@ def actuators_figure(runs: dict, title: str, torque_limits=None):
         axes[0, 0].plot([], [], **LIMIT, label="limit (forward + / reverse -)")
     rows = legend_below(fig, axes, ncol=len(runs) + 1)
     fig.suptitle(title if len(runs) == 1 else f"{title} (faint: 100 Hz samples; bold: mean over {SMOOTH:g} s)")
-    return fixed_layout(fig, top=0.55, hspace=0.42, wspace=0.9, legend_rows=rows)
+    return fixed_layout(fig, top=0.8, hspace=0.42, wspace=0.9, legend_rows=rows)
 
 
 __all__ = ["pose_figure", "body_velocity_figure", "joints_figure", "actuators_figure", "R_BW"]
