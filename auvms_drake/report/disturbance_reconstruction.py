@@ -61,42 +61,51 @@ def reconstruct(t, q, v, tau_ct, model) -> np.ndarray:
     renormalised."""
     from auvms_drake.planar.task_space import NominalModel
 
-    if isinstance(model, NominalModel):
-        return _reconstruct_planar(t, q, v, tau_ct, model)
     t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
-    n = len(t)
-    integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
-    mu_dot = np.empty((n, tau_ct.shape[1]))
-    for k in range(n):  # mu' = J v needs the task's kinematics only, not the dynamics terms
-        model.nominal.set_state(q[k], v[k])
-        mu_dot[k] = model.task.evaluate(model.nominal.context, v[k])[1]
-    quaternions = [qs for qs, *_ in model.posture.attitudes]
-    out = np.empty((n, tau_ct.shape[1]))
-    for k in range(n - 1):
-        q_mid = 0.5 * (q[k + 1] + q[k])
-        for qs in quaternions:
-            q_mid[qs:qs + 4] /= np.linalg.norm(q_mid[qs:qs + 4])
-        terms = model.terms(q_mid, 0.5 * (v[k + 1] + v[k]), integral)
-        out[k + 1] = terms.Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + terms.eta - tau_ct[k + 1]
-    out[0] = out[1]
-    return out
-
-
-def _reconstruct_planar(t, q, v, tau_ct, model) -> np.ndarray:
-    """reconstruct on the planar fast path's closed-form task terms (planar/task_space.py)."""
-    from auvms_drake.planar.task_space import _end_effector_rows, task_terms
-
-    t, q, v, tau_ct, h = _checked_log(t, q, v, tau_ct)
-    zero = (0.0, 0.0, 0.0)  # the posture gains do not enter Lambda^, eta^, mu'
-    rows = [_end_effector_rows(qk, vk, model.params) for qk, vk in zip(q.tolist(), v.tolist())]  # (mu, J rows, Jdot v)
-    mu_dot = np.array([[np.dot(j0, vk), np.dot(j1, vk)] for (_, j0, j1, _), vk in zip(rows, v)])  # mu' = J v
-    q_mid, v_mid = (0.5 * (q[1:] + q[:-1])).tolist(), (0.5 * (v[1:] + v[:-1])).tolist()
+    mu_dot_at, terms_at = (_planar_terms if isinstance(model, NominalModel) else _general_terms)(model)
+    mu_dot = np.array([mu_dot_at(qk, vk) for qk, vk in zip(q, v)])
     out = np.empty((len(t), tau_ct.shape[1]))
     for k in range(len(t) - 1):
-        terms = task_terms(model, q_mid[k], v_mid[k], zero, zero, zero)
-        out[k + 1] = terms.Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + terms.eta - tau_ct[k + 1]
+        Lambda, eta = terms_at(0.5 * (q[k + 1] + q[k]), 0.5 * (v[k + 1] + v[k]))
+        out[k + 1] = Lambda @ ((mu_dot[k + 1] - mu_dot[k]) / h[k]) + eta - tau_ct[k + 1]
     out[0] = out[1]
     return out
+
+
+def _general_terms(model):
+    """(mu' at a state, (Lambda^, eta^) at a mid state) on the general task model."""
+    integral = np.zeros(model.posture.size)  # the posture integral does not enter Lambda^, eta^, mu'
+    quaternions = [qs for qs, *_ in model.posture.attitudes]
+
+    def mu_dot_at(q, v):  # mu' = J v needs the task's kinematics only, not the dynamics terms
+        model.nominal.set_state(q, v)
+        return model.task.evaluate(model.nominal.context, v)[1]
+
+    def terms_at(q_mid, v_mid):
+        for qs in quaternions:
+            q_mid[qs:qs + 4] /= np.linalg.norm(q_mid[qs:qs + 4])
+        terms = model.terms(q_mid, v_mid, integral)
+        return terms.Lambda, terms.eta
+
+    return mu_dot_at, terms_at
+
+
+def _planar_terms(model):
+    """The same on the planar fast path's closed-form task terms (planar/task_space.py), in
+    plain floats."""
+    from auvms_drake.planar.task_space import _end_effector_rows, task_terms
+
+    zero = (0.0, 0.0, 0.0)  # the posture gains do not enter Lambda^, eta^, mu'
+
+    def mu_dot_at(q, v):
+        _, j0, j1, _ = _end_effector_rows(q.tolist(), v.tolist(), model.params)
+        return [np.dot(j0, v), np.dot(j1, v)]  # mu' = J v
+
+    def terms_at(q_mid, v_mid):
+        terms = task_terms(model, q_mid.tolist(), v_mid.tolist(), zero, zero, zero)
+        return terms.Lambda, terms.eta
+
+    return mu_dot_at, terms_at
 
 
 def reconstruction_model(sim, fast: bool = True):
