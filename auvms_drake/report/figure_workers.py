@@ -19,12 +19,6 @@ import importlib
 import multiprocessing
 import os
 
-# Relative cost of drawing each figure (measured, scripts/bench_outputs.py): the balance of
-# the workers' shares.
-COST = {"fig_vehicle_pose.png": 3, "fig_body_velocity.png": 3, "fig_actuators.png": 5, "fig_path.png": 5,
-        "fig_joints.png": 1, "fig_control_input.png": 4, "fig_error_norm.png": 2, "fig_axis_error.png": 3,
-        "fig_task_space.png": 4, "fig_estimator.png": 4}
-
 
 def _warm_up():
     """Imports matplotlib, numpy and the figure modules before the first figure is asked for."""
@@ -38,12 +32,14 @@ def _draw(series, names, directory, label, title, limits):
 
 
 def shares(names, count: int) -> list[list[str]]:
-    """The names split into `count` lists of about equal cost (largest first, each to the
-    least loaded list), empty lists dropped."""
+    """The names split into `count` lists of about equal drawing cost (figures.DRAWING_COST;
+    largest first, each to the least loaded list), empty lists dropped."""
+    from auvms_drake.report.figures import DRAWING_COST
+
     loads = [[0, []] for _ in range(count)]
-    for name in sorted(names, key=lambda n: -COST.get(n, 3)):
+    for name in sorted(names, key=lambda n: -DRAWING_COST.get(n, 3)):
         least = min(loads, key=lambda load: load[0])
-        least[0] += COST.get(name, 3)
+        least[0] += DRAWING_COST.get(name, 3)
         least[1].append(name)
     return [share for _, share in loads if share]
 
@@ -105,4 +101,4 @@ class FigureWorkers:
         return False
 
 
-__all__ = ["FigureWorkers", "Drawing", "shares", "COST"]
+__all__ = ["FigureWorkers", "Drawing", "shares"]

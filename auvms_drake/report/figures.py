@@ -84,25 +84,28 @@ def _estimator(s, label, title, limits):
     return estimator_figure(s, label, f"{title}: disturbance estimate against the true lumped disturbance")
 
 
+# (file, whether a run has it, how it is drawn, its relative drawing cost: measured with
+# scripts/bench_outputs.py, it balances the figure workers' shares)
 RUN_FIGURES = (
-    ("fig_vehicle_pose.png", lambda s: True, _pose),
-    ("fig_body_velocity.png", lambda s: True, _body_velocity),
-    ("fig_actuators.png", lambda s: "thrust" in s or "joint_torque" in s, _actuators),
-    ("fig_path.png", lambda s: _tool_path(s) is not None, _path),
-    ("fig_joints.png", lambda s: len(s.get("joint_q_names", [])) > 0, _joints),
-    ("fig_control_input.png", lambda s: "ee_desired" in s, _control_input),
-    ("fig_error_norm.png", lambda s: "ee_desired" in s, _error_norm),
-    ("fig_axis_error.png", lambda s: "ee_desired" in s, _axis_error),
-    ("fig_task_space.png", lambda s: "ee_desired" in s, _task_space),
-    ("fig_estimator.png", lambda s: "ee_desired" in s and "tau_dis" in s, _estimator),
+    ("fig_vehicle_pose.png", lambda s: True, _pose, 3),
+    ("fig_body_velocity.png", lambda s: True, _body_velocity, 3),
+    ("fig_actuators.png", lambda s: "thrust" in s or "joint_torque" in s, _actuators, 5),
+    ("fig_path.png", lambda s: _tool_path(s) is not None, _path, 5),
+    ("fig_joints.png", lambda s: len(s.get("joint_q_names", [])) > 0, _joints, 1),
+    ("fig_control_input.png", lambda s: "ee_desired" in s, _control_input, 4),
+    ("fig_error_norm.png", lambda s: "ee_desired" in s, _error_norm, 2),
+    ("fig_axis_error.png", lambda s: "ee_desired" in s, _axis_error, 3),
+    ("fig_task_space.png", lambda s: "ee_desired" in s, _task_space, 4),
+    ("fig_estimator.png", lambda s: "ee_desired" in s and "tau_dis" in s, _estimator, 4),
 )
-_DRAW = {name: draw for name, _, draw in RUN_FIGURES}
+_DRAW = {name: draw for name, _, draw, _ in RUN_FIGURES}
+DRAWING_COST = {name: cost for name, _, _, cost in RUN_FIGURES}
 ESTIMATOR_FIGURE = "fig_estimator.png"  # the one that needs the reconstructed true disturbance
 
 
 def run_figure_names(series) -> list[str]:
     """The files of the figures one run gets (module docstring), in the order they are drawn."""
-    return [name for name, applies, _ in RUN_FIGURES if applies(series)]
+    return [name for name, applies, _, _ in RUN_FIGURES if applies(series)]
 
 
 def draw_run_figures(series, names, directory, label: str, title: str, limits=None) -> list[pathlib.Path]:
@@ -142,4 +145,4 @@ def overlay_figures(runs: dict, directory, title: str, scenario=None) -> list[pa
     return written
 
 
-__all__ = ["run_figures", "overlay_figures", "run_figure_names", "draw_run_figures", "RUN_FIGURES", "ESTIMATOR_FIGURE"]
+__all__ = ["run_figures", "overlay_figures", "run_figure_names", "draw_run_figures", "RUN_FIGURES", "ESTIMATOR_FIGURE", "DRAWING_COST"]
